@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(ExoBalance VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless told otherwise: training and the realtime loop need optimised code.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(mujoco 2.2 REQUIRED)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts SerialBus Test PrintSupport)
+find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(benchmark QUIET)
+
+# the source tree root is the include root: #include "core/sim/zmp.h"
+include_directories(${CMAKE_SOURCE_DIR})
+# resources (MJCF, reference gait, protocols) are found through this path at run time
+add_compile_definitions(EXO_RESOURCE_DIR="${CMAKE_SOURCE_DIR}/resources")
+
+include(cmake/ExoTest.cmake)
+enable_testing()
+
+# one target per folder; the order follows the dependency rule of DESIGN.md
+set(EXO_FOLDERS
+  core/geometry core/gait core/sim core/nn core/control core/learn core/metrics core/session core/hw
+  database ui app)
+foreach(folder IN LISTS EXO_FOLDERS)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/${folder}/CMakeLists.txt)
+    add_subdirectory(${folder})
+  endif()
+endforeach()
+
+add_subdirectory(tests)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
+endif()

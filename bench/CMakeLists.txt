@@ -1,0 +1,12 @@
+# Benchmarks (Google Benchmark). Each states the figure it must reach in its file header.
+# exo_add_bench(<name> <source> <libs...>)
+function(exo_add_bench name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${ARGN})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endfunction()
+foreach(b IN ITEMS sim nn learn)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${b}/CMakeLists.txt)
+    add_subdirectory(${b})
+  endif()
+endforeach()

@@ -1,0 +1,20 @@
+# exo_add_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>] [TIMEOUT <s>])
+# One QtTest executable per test file, registered with CTest; runs offscreen.
+function(exo_add_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE Qt6::Test ${T_LIBS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}"
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;EXO_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp")
+endfunction()
+
+# exo_add_library(<name> <sources...>): a core/database/ui target named exo_<name>.
+function(exo_add_library name)
+  add_library(exo_${name} STATIC ${ARGN})
+  add_library(exo::${name} ALIAS exo_${name})
+endfunction()

@@ -1,0 +1,52 @@
+#pragma once
+// One control tick of a session, as recorded and as consumed by the metrics (DESIGN.md
+// "A session, as data"). Plain value type: no allocation, trivially copyable.
+
+#include <array>
+#include <cstdint>
+
+#include "core/gait/joints.h"
+
+namespace exo {
+
+/// Which segment carries the interaction force (paper §2.1's F): 0 right thigh, 1 left thigh,
+/// 2 right shank, 3 left shank; kNone when no interaction force is active.
+enum class ForceLeg : int8_t { kNone = -1, kRightThigh = 0, kLeftThigh = 1, kRightShank = 2,
+                               kLeftShank = 3 };
+
+/// Bit flags of a sample.
+enum SampleFlags : uint32_t {
+  kSampleInside = 1u << 0,        ///< b = 1: ZMP inside the support polygon (debounced)
+  kSampleAbnormal = 1u << 1,      ///< recognizer flagged the controller's command
+  kSampleCorrected = 1u << 2,     ///< the corrector replaced the command
+  kSamplePerturbed = 1u << 3,     ///< a perturbation force acts this tick
+  kSampleFallen = 1u << 4,        ///< fall detected (DESIGN.md "Fall")
+  kSampleSafetyHold = 1u << 5,    ///< the safety supervisor overrode the command
+};
+
+/// One tick. Positions are world frame (m) unless stated; angles rad, model convention
+/// (core/gait/joints.h). Exo arrays are indexed by ExoJoint.
+struct Sample {
+  double time_s = 0;                              ///< session time
+  double phase = 0;                               ///< reference gait phase in [0, 1)
+  std::array<double, kExoJointCount> q{};         ///< measured exo joint angles
+  std::array<double, kExoJointCount> q_ref{};     ///< reference (physiological) angles
+  std::array<double, kExoJointCount> command{};   ///< commanded target angles sent to drives
+  std::array<double, 2> zmp{};                    ///< cart-table ZMP (x, y)
+  std::array<double, 2> cop{};                    ///< centre of pressure from contacts (x, y)
+  std::array<double, 2> support_centre{};         ///< support polygon centroid (x, y)
+  double zmp_support_scale = 0;  ///< gauge of the ZMP in the polygon: <= k/100 inside k %
+  double zmp_margin_m = 0;       ///< signed distance ZMP to polygon edge, + inside
+  double xcom_margin_m = 0;      ///< margin of stability of the XCoM, + inside
+  int support_points = 0;        ///< loaded contact points in the hull
+  double pelvis_x_m = 0;         ///< pelvis forward position
+  double pelvis_z_m = 0;         ///< pelvis height
+  std::array<double, 3> force{};  ///< interaction force (N), segment's joint frame
+  double force_n = 0;             ///< |force|, the paper's f_x
+  ForceLeg force_leg = ForceLeg::kNone;
+  uint32_t flags = 0;             ///< SampleFlags
+
+  bool inside() const { return flags & kSampleInside; }
+};
+
+}  // namespace exo

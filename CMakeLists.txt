@@ -17,6 +17,7 @@ find_package(mujoco 2.2 REQUIRED)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts SerialBus Test PrintSupport)
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(benchmark QUIET)
 
 # the source tree root is the include root: #include "core/sim/zmp.h"

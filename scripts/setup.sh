@@ -7,9 +7,11 @@ cd "$(dirname "$0")/.."
 PACKAGES=(
   cmake g++ make pkg-config                      # toolchain
   qt6-base-dev qt6-charts-dev qt6-serialbus-dev  # Qt 6: Core Gui Widgets PrintSupport Test, Charts, SerialBus
+  libqt6opengl6-dev libxkbcommon-dev             # needed by Qt6Charts' CMake package
   libqt6serialbus6-bin                           # canbusutil, an independent CAN peer
   libmujoco-dev libosmesa6-dev                   # physics and offscreen rendering
   libeigen3-dev libsqlite3-dev zlib1g-dev        # linear algebra, database, PNG compression
+  nlohmann-json3-dev                             # JSON: protocols, gait clip, CLI output
   libbenchmark-dev                               # bench/
   xvfb xauth                                     # screenshots of the real window
 )

@@ -1,0 +1,105 @@
+// Loader of the DeepMimic walking clip (resources/gait/humanoid3d_walk.txt, MIT) and its
+// conversion to the model's joints. Facts from resources/gait/README.md:
+// DeepMimic is y-up with z lateral; to z-up: p (x, y, z) -> (x, -z, y), quaternion (w, x, y, z)
+// -> (w, x, -z, y). A spherical joint becomes three hinges x, y, z with R = Rx(a) Ry(b) Rz(c).
+// Knees and elbows are single angles about DeepMimic's lateral z, i.e. about -y here: they flip
+// sign. The clip has no wrists: they stay 0.
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "core/gait/reference_gait.h"
+
+namespace exo {
+namespace {
+
+constexpr std::size_t kFrameValues = 44;
+
+Eigen::Quaterniond ToZUp(const std::vector<double>& f, std::size_t at) {
+  return Eigen::Quaterniond(f[at], f[at + 1], -f[at + 3], f[at + 2]).normalized();
+}
+
+// a, b, c of R = Rx(a) Ry(b) Rz(c)
+void ToHinges(const Eigen::Quaterniond& q, double* abc) {
+  const Eigen::Matrix3d r = q.toRotationMatrix();
+  abc[0] = std::atan2(-r(1, 2), r(2, 2));
+  abc[1] = std::asin(std::clamp(r(0, 2), -1.0, 1.0));
+  abc[2] = std::atan2(-r(0, 1), r(0, 0));
+}
+
+// The clip's last frame does not repeat the first exactly (up to 0.24 rad at a shoulder, 0.06 rad
+// at the legs, and a small yaw drift): spread that closure error linearly over the cycle, so the
+// loop has no jump and the clip's shape is kept.
+void CloseLoop(std::vector<GaitFrame>& frames) {
+  const std::size_t n = frames.size() - 1;
+  const GaitFrame first = frames.front(), last = frames.back();
+  const Eigen::Quaterniond rot_error = first.root_quat * last.root_quat.conjugate();
+  for (std::size_t i = 1; i <= n; ++i) {
+    const double w = static_cast<double>(i) / n;
+    for (std::size_t j = 0; j < kJointCount; ++j) frames[i].q[j] += w * (first.q[j] - last.q[j]);
+    frames[i].root_pos.y() += w * (first.root_pos.y() - last.root_pos.y());
+    frames[i].root_pos.z() += w * (first.root_pos.z() - last.root_pos.z());
+    frames[i].root_quat =
+        (Eigen::Quaterniond::Identity().slerp(w, rot_error) * frames[i].root_quat).normalized();
+  }
+}
+
+}  // namespace
+
+ReferenceGait ReferenceGait::LoadDeepMimic(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open reference gait clip '" + path + "'");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("reference gait clip '" + path + "' is not valid JSON: " + e.what());
+  }
+  if (!doc.contains("Frames") || !doc["Frames"].is_array()) {
+    throw std::runtime_error("reference gait clip '" + path + "' has no \"Frames\" array");
+  }
+  std::vector<GaitFrame> frames;
+  double duration = 0;
+  for (std::size_t i = 0; i < doc["Frames"].size(); ++i) {
+    const auto& jf = doc["Frames"][i];
+    if (!jf.is_array() || jf.size() != kFrameValues) {
+      throw std::runtime_error("reference gait clip '" + path + "': frame " + std::to_string(i) +
+                               " must hold " + std::to_string(kFrameValues) + " numbers");
+    }
+    const std::vector<double> f = jf.get<std::vector<double>>();
+    duration += f[0];
+    GaitFrame g;
+    g.root_pos = Eigen::Vector3d(f[1], -f[3], f[2]);
+    g.root_quat = ToZUp(f, 4);
+    // DeepMimic order: chest 8, neck 12, r hip 16, r knee 20, r ankle 21, r shoulder 25,
+    // r elbow 29, l hip 30, l knee 34, l ankle 35, l shoulder 39, l elbow 43
+    auto sph = [&](std::size_t at, std::size_t joint) { ToHinges(ToZUp(f, at), &g.q[joint]); };
+    sph(8, 0);    // chest_x..z
+    sph(12, 3);   // neck
+    sph(25, 6);   // right shoulder
+    g.q[9] = -f[29];  // right elbow
+    sph(39, 11);  // left shoulder
+    g.q[14] = -f[43];
+    sph(16, 16);  // right hip
+    g.q[19] = -f[20];
+    sph(21, 20);  // right ankle
+    sph(30, 23);  // left hip
+    g.q[26] = -f[34];
+    sph(35, 27);  // left ankle
+    // keep consecutive root quaternions in one hemisphere so slerp takes the short way
+    if (!frames.empty() && frames.back().root_quat.dot(g.root_quat) < 0) {
+      g.root_quat.coeffs() = -g.root_quat.coeffs();
+    }
+    frames.push_back(g);
+  }
+  if (frames.size() < 4) {
+    throw std::runtime_error("reference gait clip '" + path + "' has fewer than 4 frames");
+  }
+  CloseLoop(frames);
+  return ReferenceGait(std::move(frames), duration);
+}
+
+}  // namespace exo

@@ -1,0 +1,1 @@
+exo_add_test(mlp_test SOURCES mlp_test.cpp LIBS exo::nn)

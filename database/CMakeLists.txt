@@ -1,0 +1,21 @@
+# exo::database — the clinical record in one SQLite file (DESIGN.md "A session, as data").
+# Depends on core's header-only value types (core/metrics, core/session, core/gait) and sqlite3;
+# no Qt.
+find_package(Threads REQUIRED)
+
+exo_add_library(database
+  audit_log.cpp
+  database.cpp
+  metric_repository.cpp
+  migrations.cpp
+  patient_repository.cpp
+  protocol_repository.cpp
+  records.cpp
+  sample_repository.cpp
+  session_recovery.cpp
+  session_repository.cpp
+  session_run_lock.cpp
+  sqlite_recorder.cpp
+  statement.cpp
+  validation.cpp)
+target_link_libraries(exo_database PUBLIC SQLite::SQLite3 Eigen3::Eigen Threads::Threads)

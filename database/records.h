@@ -1,0 +1,137 @@
+#pragma once
+// Rows of the clinical record (DESIGN.md "A session, as data"): plain value types, SI units.
+// Validation rules and ranges are in validation.h.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace exo {
+
+/// Sex as recorded in the patient file.
+enum class Sex { kUnspecified, kFemale, kMale, kOther };
+/// Side affected by the patient's condition.
+enum class AffectedSide { kNone, kLeft, kRight, kBoth };
+
+/// A registered patient. `id` is 0 until stored.
+struct Patient {
+  int64_t id = 0;
+  std::string code;                   ///< clinic's pseudonymous code, unique (case-insensitive)
+  std::string name;                   ///< full name; may be empty for pseudonymised studies
+  int birth_year = 0;                 ///< four-digit year
+  Sex sex = Sex::kUnspecified;
+  double height_m = 0;                ///< body height, m
+  double weight_kg = 0;               ///< body mass, kg
+  std::optional<double> thigh_length_m;  ///< hip to knee joint centre, m; unset if not measured
+  std::optional<double> shank_length_m;  ///< knee to ankle joint centre, m; unset if not measured
+  std::string diagnosis;
+  AffectedSide affected_side = AffectedSide::kNone;
+  std::string notes;
+  std::string created_at;             ///< ISO-8601 UTC, set by the repository
+  std::string updated_at;             ///< ISO-8601 UTC, set by the repository
+};
+
+/// One perturbation event of a protocol, as parsed by core/sim from the protocol's JSON and
+/// stored row by row in perturbation_events (DESIGN.md "Perturbation protocols are data").
+struct ProtocolEventRow {
+  std::string trigger_kind = "time";  ///< "time" | "phase" | "joint_angle"
+  double trigger_value = 0;  ///< time: session time, s; phase: gait phase [0, 1); joint_angle: rad
+  std::string trigger_joint;  ///< joint_angle only: a name of kJointNames ("right_hip_y")
+  std::string segment = "right_thigh";  ///< left_thigh|right_thigh|left_shank|right_shank|pelvis
+  double magnitude_n = 0;               ///< force magnitude, N
+  std::array<double, 3> direction{1, 0, 0};  ///< unit vector, world frame (x fwd, y left, z up)
+  double duration_s = 0;                ///< s; negative = until released
+};
+
+/// A perturbation protocol: the JSON text owned by core/sim, stored verbatim, and its events.
+struct Protocol {
+  int64_t id = 0;
+  std::string name;          ///< unique (case-insensitive)
+  std::string description;
+  std::string json;          ///< the protocol file's text, verbatim
+  std::vector<ProtocolEventRow> events;  ///< parsed events; their count is stored as a summary
+  std::string created_at;    ///< ISO-8601 UTC, set by the repository
+  std::string updated_at;    ///< ISO-8601 UTC, set by the repository
+};
+
+/// Where a session runs.
+enum class SessionMode { kSimulation, kHardware };
+
+/// Parameters of one session (a snapshot stored with the session; never shared).
+/// Exactly one of duration_s and gait_cycles is set.
+struct SessionParams {
+  std::string controller;              ///< controller name ("optimal", "position", ...)
+  SessionMode mode = SessionMode::kSimulation;
+  std::optional<double> duration_s;    ///< session length, s
+  std::optional<int> gait_cycles;      ///< session length in gait cycles
+  double walking_speed_mps = 0.5;      ///< treadmill / target walking speed, m/s
+  double body_weight_support_pct = 0;  ///< body-weight support, % of body weight
+  double friction = 1.0;               ///< ground friction coefficient (sliding), -
+  double f_max_hip_n = 300;            ///< interaction-force limit at the hip, N (DESIGN.md)
+  double f_max_knee_n = 65;            ///< interaction-force limit at the knee, N
+  double f_min_n = 10;                 ///< force below which r_s = 1, N
+  double safety_threshold_n = 180;     ///< safety supervisor threshold, N
+  uint64_t seed = 0;                   ///< random seed of the session
+};
+
+/// Lifecycle of a session: planned -> running -> completed | aborted | interrupted;
+/// planned -> aborted (cancelled before it ran).
+enum class SessionStatus { kPlanned, kRunning, kCompleted, kAborted, kInterrupted };
+
+/// What is needed to plan a session.
+struct SessionPlan {
+  std::optional<int64_t> patient_id;   ///< unset for a simulation without a patient
+  std::optional<int64_t> protocol_id;  ///< unset for a session without perturbations
+  SessionParams params;
+  std::string notes;
+};
+
+/// A stored session.
+struct SessionRecord {
+  int64_t id = 0;
+  std::optional<int64_t> patient_id;
+  std::optional<int64_t> protocol_id;
+  SessionStatus status = SessionStatus::kPlanned;
+  SessionParams params;
+  std::string planned_at;   ///< ISO-8601 UTC
+  std::string started_at;   ///< ISO-8601 UTC; empty until running
+  std::string ended_at;     ///< ISO-8601 UTC; empty until completed/aborted (and if interrupted)
+  std::string run_by;       ///< who started it; empty until running
+  std::string notes;
+  int64_t dropped_samples = 0;  ///< samples the recorder's queue could not take
+  int64_t dropped_events = 0;   ///< events the recorder's queue could not take
+};
+
+/// One per-session metric ("dtw_left_hip", 3.27, "rad·s"). A NaN value (undefined) round-trips.
+struct MetricValue {
+  std::string name;
+  double value = 0;
+  std::string unit;
+};
+
+/// One row of the append-only audit log.
+struct AuditEntry {
+  int64_t id = 0;
+  std::string at_utc;      ///< ISO-8601 UTC, millisecond resolution
+  std::string who;
+  std::string table_name;  ///< "patients", "protocols", "sessions"
+  int64_t row_id = 0;
+  std::string action;      ///< "insert" | "update" | "delete"
+  std::string change;      ///< short human-readable description of what changed
+};
+
+/// Stable database names of the enumerations ("female", "right", "hardware", "running", ...).
+std::string_view SexName(Sex sex);
+std::string_view AffectedSideName(AffectedSide side);
+std::string_view SessionModeName(SessionMode mode);
+std::string_view SessionStatusName(SessionStatus status);
+/// Inverse of the above; throw DatabaseError for an unknown name (a corrupt or foreign row).
+Sex ParseSex(std::string_view name);
+AffectedSide ParseAffectedSide(std::string_view name);
+SessionMode ParseSessionMode(std::string_view name);
+SessionStatus ParseSessionStatus(std::string_view name);
+
+}  // namespace exo

@@ -1,0 +1,90 @@
+#include "core/sim/balance.h"
+
+#include <array>
+#include <cmath>
+
+namespace exo {
+
+BalanceEstimator::BalanceEstimator(const mjModel* m, BalanceConfig config)
+    : config_(config), total_mass_(mj_getTotalmass(const_cast<mjModel*>(m))) {}
+
+void BalanceEstimator::Reset() {
+  fresh_ = true;
+  disagree_ticks_ = 0;
+}
+
+const BalanceState& BalanceEstimator::Update(const mjModel* m, mjData* d,
+                                             const Eigen::Vector3d& applied_force) {
+  BalanceState& s = state_;
+  mj_subtreeVel(m, d);  // subtree_linvel is not kept current by mj_step
+  // subtree of body 1 is the whole floating system in our models; sum over all bodies otherwise
+  Eigen::Vector3d com = Eigen::Vector3d::Zero(), mom = Eigen::Vector3d::Zero();
+  for (int b = 1; b < m->nbody; ++b) {
+    if (m->body_parentid[b] != 0) continue;
+    const double mass = m->body_subtreemass[b];
+    com += mass * Eigen::Vector3d(d->subtree_com + 3 * b);
+    mom += mass * Eigen::Vector3d(d->subtree_linvel + 3 * b);
+  }
+  s.com = com / total_mass_;
+  s.com_vel = mom / total_mass_;
+
+  // contacts with the ground: force on the system, CoP, loaded points
+  std::array<Eigen::Vector2d, ConvexPolygon::kMaxVertices> points;
+  std::size_t npoints = 0;
+  Eigen::Vector3d contact_force = Eigen::Vector3d::Zero();
+  Eigen::Vector2d cop_sum = Eigen::Vector2d::Zero();
+  double normal_sum = 0;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const bool g1 = m->geom_bodyid[c.geom1] == 0, g2 = m->geom_bodyid[c.geom2] == 0;
+    if (g1 == g2) continue;  // not a ground contact
+    mjtNum f6[6];
+    mj_contactForce(m, d, i, f6);
+    // contact frame rows: normal (from geom1 to geom2), then two tangents; the force acts on
+    // geom2 along +normal, so the force on the system flips when the system is geom1
+    const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> frame(c.frame);
+    Eigen::Vector3d f = frame.transpose() * Eigen::Vector3d(f6[0], f6[1], f6[2]);
+    if (g2) f = -f;
+    contact_force += f;
+    const double fn = f6[0];
+    normal_sum += fn;
+    cop_sum += fn * Eigen::Vector2d(c.pos[0], c.pos[1]);
+    if (fn > config_.load_threshold_n && npoints < points.size()) {
+      points[npoints++] = Eigen::Vector2d(c.pos[0], c.pos[1]);
+    }
+  }
+  const Eigen::Vector3d g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
+  s.com_acc = (contact_force + applied_force) / total_mass_ + g;
+  const double gz = -g.z();
+  const double denom = s.com_acc.z() + gz;
+  // cart-table ZMP; with no vertical support (free fall) it is undefined: keep the CoM
+  s.zmp = std::abs(denom) > 1e-6 ? Eigen::Vector2d(s.com.head<2>() - s.com.z() * s.com_acc.head<2>() / denom)
+                                 : Eigen::Vector2d(s.com.head<2>());
+  s.normal_force = normal_sum;
+  s.cop = normal_sum > 1e-9 ? Eigen::Vector2d(cop_sum / normal_sum) : Eigen::Vector2d(s.com.head<2>());
+  const double omega0 = std::sqrt(gz / std::max(s.com.z(), 0.05));
+  s.xcom = s.com.head<2>() + s.com_vel.head<2>() / omega0;
+
+  s.support = ConvexPolygon::Hull(points.data(), npoints);
+  s.support_points = static_cast<int>(npoints);
+  s.support_centre = s.support.Centroid();
+  s.zmp_margin = s.support.SignedDistance(s.zmp);
+  s.xcom_margin = s.support.SignedDistance(s.xcom);
+  s.support_scale = s.support.SupportScale(s.zmp, s.support_centre);
+  s.inside_raw = s.support.Contains(s.zmp);
+  if (fresh_) {
+    s.inside = s.inside_raw;
+    fresh_ = false;
+    disagree_ticks_ = 0;
+  } else if (s.inside_raw != s.inside) {
+    if (++disagree_ticks_ >= config_.debounce_ticks) {
+      s.inside = s.inside_raw;
+      disagree_ticks_ = 0;
+    }
+  } else {
+    disagree_ticks_ = 0;
+  }
+  return s;
+}
+
+}  // namespace exo

@@ -1,0 +1,69 @@
+#include "core/sim/exo_environment.h"
+
+#include <cmath>
+
+namespace exo {
+namespace {
+
+SimConfig WithStageFriction(SimConfig sim, const StageConfig& stage) {
+  sim.friction = stage.friction;
+  return sim;
+}
+
+}  // namespace
+
+RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x) {
+  RewardTerms r;
+  double error = 0;
+  for (std::size_t i = 0; i < kJointCount; ++i) error += std::abs(sim.JointAngle(i) - sim.Reference().q[i]);
+  r.r_h = std::exp(-0.5 * error);
+  r.r_f = 0.5 * (sim.PelvisPosition().x() - previous_x);
+  r.r_b = (sim.Balance().inside && r.r_f > 0.005) ? 1.0 : 0.0;
+  const InteractionForceModel& f = sim.Interaction();
+  const double fx = f.Magnitude(), fmax = f.FMax();
+  r.r_s = fx < f.Config().f_min ? 1.0 : std::pow(std::max(0.0, (fmax - fx) / fmax), 3);
+  return r;
+}
+
+ExoEnvironment::ExoEnvironment(ExoEnvironmentConfig config, std::shared_ptr<const ReferenceGait> gait)
+    : config_(config), sim_(WithStageFriction(config.sim, config.stage), std::move(gait)) {
+  max_steps_ = static_cast<int>(std::lround(config_.episode_seconds / config_.sim.control_dt));
+}
+
+void ExoEnvironment::Reset(uint64_t seed, float* observation) {
+  rng_.seed(seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const double phase = unit(rng_) < config_.reference_start_share ? unit(rng_) : 0.0;
+  sim_.Reset(phase);
+  steps_ = 0;
+  BuildObservation(sim_, observation);
+}
+
+StepResult ExoEnvironment::Step(const float* action, float* observation) {
+  // stage 4 (§5.2): with 3 % probability per step an interaction force starts on a random
+  // segment, F_r uniform in ±f_max of that segment (then clipped to the arc's range)
+  if (config_.stage.force_init_probability > 0 && !sim_.Interaction().Active()) {
+    std::uniform_real_distribution<double> unit(0, 1);
+    if (unit(rng_) < config_.stage.force_init_probability) {
+      const int leg = static_cast<int>(unit(rng_) * 4) % 4;
+      const double fmax = leg < 2 ? sim_.Interaction().Config().f_max_hip : sim_.Interaction().Config().f_max_knee;
+      sim_.Interaction().Start(sim_.Data(), static_cast<ForceLeg>(leg), (2 * unit(rng_) - 1) * fmax);
+    }
+  }
+  const double previous_x = sim_.PelvisPosition().x();
+  ActionToTargets(sim_, action, &targets_);
+  const TickStatus status = sim_.Step(targets_);
+  last_ = ComputeRewards(sim_, previous_x);
+  ++steps_;
+  StepResult result;
+  result.terminated = status != TickStatus::kOk;
+  result.reward = status == TickStatus::kNonFinite ? 0.0 : last_.Total(config_.stage);
+  result.truncated = !result.terminated && steps_ >= max_steps_;
+  BuildObservation(sim_, observation);
+  if (status == TickStatus::kNonFinite) {
+    for (std::size_t i = 0; i < kObservationSize; ++i) observation[i] = 0.0f;
+  }
+  return result;
+}
+
+}  // namespace exo

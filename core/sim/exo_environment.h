@@ -1,0 +1,58 @@
+#pragma once
+// The BDMG's training environment (paper §2): ExoSimulation + observation/action spec v1 +
+// the rewards of §2.2 weighted per curriculum stage.
+
+#include <memory>
+#include <random>
+
+#include "core/sim/curriculum.h"
+#include "core/sim/environment.h"
+#include "core/sim/exo_simulation.h"
+#include "core/sim/observation.h"
+
+namespace exo {
+
+/// The four reward terms of one step (§2.2, DESIGN.md "Rewards").
+struct RewardTerms {
+  double r_h = 0;  ///< exp(-0.5 Σ|q_i - q̂_i|) over the 30 joints
+  double r_f = 0;  ///< 0.5 (x_t - x_{t-1}), pelvis x, m
+  double r_b = 0;  ///< 1 if b = 1 and r_f > 0.005 (pelvis faster than 0.5 m/s at 50 Hz)
+  double r_s = 0;  ///< 1 if f_x < f_min else ((f_max - f_x)/f_max)^3
+  /// Weighted sum of a stage (Table 2).
+  double Total(const StageConfig& s) const { return s.w_h * r_h + s.w_f * r_f + s.w_b * r_b + s.w_s * r_s; }
+};
+
+/// Computes the reward terms after a step; `previous_x` is the pelvis x before it.
+RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x);
+
+/// Settings of the environment.
+struct ExoEnvironmentConfig {
+  SimConfig sim;                 ///< friction is overridden by the stage
+  StageConfig stage = Stage(1);
+  double episode_seconds = 20;   ///< DeepMimic's episode length
+  double reference_start_share = 1.0;  ///< share of episodes starting at a random phase (RSI)
+};
+
+/// Environment implementation; one per rollout worker thread.
+class ExoEnvironment final : public Environment {
+ public:
+  ExoEnvironment(ExoEnvironmentConfig config, std::shared_ptr<const ReferenceGait> gait);
+  std::size_t ObservationSize() const override { return kObservationSize; }
+  std::size_t ActionSize() const override { return kActionSize; }
+  void Reset(uint64_t seed, float* observation) override;
+  StepResult Step(const float* action, float* observation) override;
+
+  /// Reward terms of the last step.
+  const RewardTerms& LastRewards() const { return last_; }
+  ExoSimulation& Simulation() { return sim_; }
+
+ private:
+  ExoEnvironmentConfig config_;
+  ExoSimulation sim_;
+  std::mt19937_64 rng_;
+  JointTargets targets_;
+  RewardTerms last_;
+  int steps_ = 0, max_steps_ = 0;
+};
+
+}  // namespace exo

@@ -1,0 +1,276 @@
+#include "core/sim/exo_simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace exo {
+namespace {
+
+// PD stiffness of the wearer's joints and the exo drives, N m/rad: DeepMimic's gains for its
+// 45 kg character (resources/gait/humanoid3d_phase_rot_ctrl.txt) doubled for the 95 kg system;
+// the matching kd is the joint damping in the MJCF. Wrists are light: 20 (explicit stiffness on
+// a 0.56 kg hand is stable at 5 ms only below ~40).
+double DefaultKp(std::string_view name) {
+  if (name.starts_with("chest")) return 2000;
+  if (name.starts_with("neck")) return 200;
+  if (name.find("shoulder") != std::string_view::npos) return 800;
+  if (name.find("elbow") != std::string_view::npos) return 600;
+  if (name.find("wrist") != std::string_view::npos) return 20;
+  if (name.find("ankle") != std::string_view::npos) return 800;
+  return 1000;  // hips and knees
+}
+
+void Check(bool ok, const char* field, double value, const char* range) {
+  if (!ok) {
+    std::ostringstream s;
+    s << "simulation setting " << field << " = " << value << " is out of range " << range;
+    throw std::invalid_argument(s.str());
+  }
+}
+
+}  // namespace
+
+void SimConfig::Validate() const {
+  Check(friction >= 0.05 && friction <= 3.0, "friction", friction, "[0.05, 3]");
+  Check(body_weight_support >= 0 && body_weight_support <= 0.5, "body_weight_support",
+        body_weight_support, "[0, 0.5] (share of body weight)");
+  Check(control_dt >= 0.005 && control_dt <= 0.1, "control_dt", control_dt, "[0.005, 0.1] s");
+  Check(fall_height_m > 0.1 && fall_height_m < 0.9, "fall_height_m", fall_height_m, "(0.1, 0.9) m");
+  Check(drive.peak_torque_nm > 0, "drive.peak_torque_nm", drive.peak_torque_nm, "> 0");
+  Check(drive.no_load_speed_rad_s > 0, "drive.no_load_speed_rad_s", drive.no_load_speed_rad_s, "> 0");
+}
+
+ExoSimulation::ExoSimulation(const SimConfig& config, std::shared_ptr<const ReferenceGait> gait)
+    : config_(config),
+      gait_(std::move(gait)),
+      model_(LoadModel(config.model_path)),
+      data_(MakeData(model_.get())),
+      balance_(model_.get(), config.balance),
+      interaction_(model_.get(), config.force) {
+  config_.Validate();
+  mjModel* m = model_.get();
+  const double steps = config_.control_dt / m->opt.timestep;
+  substeps_ = static_cast<int>(std::lround(steps));
+  if (std::abs(steps - substeps_) > 1e-6 || substeps_ < 1) {
+    throw std::invalid_argument("control_dt " + std::to_string(config_.control_dt) +
+                                " s is not a multiple of the model timestep " +
+                                std::to_string(m->opt.timestep) + " s");
+  }
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    const std::string name(kJointNames[i]);
+    const int j = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+    const int a = mj_name2id(m, mjOBJ_ACTUATOR, name.c_str());
+    if (j < 0 || a < 0) {
+      throw std::runtime_error("model '" + config_.model_path + "' has no joint/actuator '" + name + "'");
+    }
+    qpos_adr_[i] = m->jnt_qposadr[j];
+    dof_adr_[i] = m->jnt_dofadr[j];
+    actuator_[i] = a;
+    kp_[i] = DefaultKp(name);
+    torque_limit_[i] = m->actuator_ctrlrange[2 * a + 1];
+    if (IsExoJoint(i)) torque_limit_[i] = config_.drive.peak_torque_nm;
+  }
+  const char* segment_sites[5] = {"right_thigh_centre", "left_thigh_centre", "right_shank_centre",
+                                  "left_shank_centre", "pelvis_imu"};
+  for (int s = 0; s < 5; ++s) {
+    segment_site_[s] = mj_name2id(m, mjOBJ_SITE, segment_sites[s]);
+    if (segment_site_[s] < 0) throw std::runtime_error(std::string("model has no site ") + segment_sites[s]);
+    segment_body_[s] = m->site_bodyid[segment_site_[s]];
+  }
+  pelvis_body_ = mj_name2id(m, mjOBJ_BODY, "pelvis");
+  right_foot_body_ = mj_name2id(m, mjOBJ_BODY, "right_foot");
+  const int left_foot = mj_name2id(m, mjOBJ_BODY, "left_foot");
+  const int floor = mj_name2id(m, mjOBJ_GEOM, "floor");
+  if (pelvis_body_ < 0 || right_foot_body_ < 0 || left_foot < 0 || floor < 0) {
+    throw std::runtime_error("model '" + config_.model_path + "' lacks pelvis, feet or floor");
+  }
+  geom_is_foot_.resize(m->ngeom);
+  for (int g = 0; g < m->ngeom; ++g) {
+    geom_is_foot_[g] = m->geom_bodyid[g] == right_foot_body_ || m->geom_bodyid[g] == left_foot;
+  }
+  m->geom_friction[3 * floor] = config_.friction;
+  total_mass_ = mj_getTotalmass(m);
+  Reset(0.0);
+}
+
+double ExoSimulation::Kd(std::size_t joint) const { return model_->dof_damping[dof_adr_[joint]]; }
+
+void ExoSimulation::SetGains(std::size_t joint, double kp, double kd) {
+  kp_[joint] = kp;
+  model_->dof_damping[dof_adr_[joint]] = kd;
+}
+
+void ExoSimulation::Reset(double phase) {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
+  mj_resetData(m, d);
+  phase0_ = WrapPhase(phase);
+  time_ = 0;
+  reference_ = gait_->At(phase0_);
+  const GaitState& r = reference_;
+  d->qpos[0] = 0;
+  d->qpos[1] = r.root_pos.y();
+  d->qpos[2] = r.root_pos.z() + config_.initial_height_offset_m;
+  d->qpos[3] = r.root_quat.w();
+  d->qpos[4] = r.root_quat.x();
+  d->qpos[5] = r.root_quat.y();
+  d->qpos[6] = r.root_quat.z();
+  // free joint velocity: linear in world, angular in the body frame
+  const Eigen::Vector3d w_local = r.root_quat.conjugate() * r.root_angvel;
+  for (int k = 0; k < 3; ++k) {
+    d->qvel[k] = r.root_vel[k];
+    d->qvel[3 + k] = w_local[k];
+  }
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    const int jid = m->dof_jntid[dof_adr_[i]];
+    const double lo = m->jnt_range[2 * jid], hi = m->jnt_range[2 * jid + 1];
+    d->qpos[qpos_adr_[i]] = std::clamp(r.q[i], lo, hi);
+    d->qvel[dof_adr_[i]] = r.qd[i];
+  }
+  mj_forward(m, d);
+  interaction_.Stop();
+  for (ActivePush& p : pushes_) p.active = false;
+  applied_force_.setZero();
+  balance_.Reset();
+  balance_.Update(m, d, applied_force_);
+  scheduler_.Reset(protocol_seed_);
+  fired_count_ = 0;
+  fallen_ = false;
+  touchdowns_ = 0;
+  right_foot_loaded_ = true;
+}
+
+void ExoSimulation::SetProtocol(const Protocol& protocol, uint64_t seed) {
+  scheduler_ = PerturbationScheduler(protocol);
+  protocol_seed_ = seed;
+  scheduler_.Reset(seed);
+}
+
+void ExoSimulation::ComputeTorques(const JointTargets& t) {
+  mjData* d = data_.get();
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    const double q = d->qpos[qpos_adr_[i]], qd = d->qvel[dof_adr_[i]];
+    // -kd qd is the joint damping (implicit); kd * target velocity is feed-forward
+    double tau = kp_[i] * (t.q[i] - q) + Kd(i) * t.qd[i];
+    double limit = torque_limit_[i];
+    if (IsExoJoint(i) && tau * qd > 0) {
+      limit *= std::max(0.0, 1.0 - std::abs(qd) / config_.drive.no_load_speed_rad_s);
+    }
+    d->ctrl[actuator_[i]] = std::clamp(tau, -limit, limit);
+  }
+}
+
+void ExoSimulation::ApplyExternalForces() {
+  mjData* d = data_.get();
+  std::fill(d->xfrc_applied, d->xfrc_applied + 6 * model_->nbody, 0.0);
+  applied_force_ = interaction_.Apply(d);
+  for (const ActivePush& p : pushes_) {
+    if (!p.active) continue;
+    const Eigen::Vector3d point(d->site_xpos + 3 * p.site), com(d->xipos + 3 * p.body);
+    const Eigen::Vector3d torque = (point - com).cross(p.force);
+    for (int k = 0; k < 3; ++k) {
+      d->xfrc_applied[6 * p.body + k] += p.force[k];
+      d->xfrc_applied[6 * p.body + 3 + k] += torque[k];
+    }
+    applied_force_ += p.force;
+  }
+  if (config_.body_weight_support > 0) {
+    const double lift = config_.body_weight_support * total_mass_ * -model_->opt.gravity[2];
+    d->xfrc_applied[6 * pelvis_body_ + 2] += lift;
+    applied_force_.z() += lift;
+  }
+}
+
+void ExoSimulation::StartFiredEvents() {
+  for (std::size_t k = 0; k < fired_count_; ++k) {
+    const ResolvedPerturbation& r = scheduler_.Events()[fired_[k]];
+    const int s = static_cast<int>(r.segment);
+    if (r.event.kind == PerturbationKind::kInteraction) {
+      const auto leg = static_cast<ForceLeg>(s);
+      const double sign = r.event.direction.dot(interaction_.ArcTangentWorld(data_.get(), leg)) >= 0 ? 1 : -1;
+      interaction_.Start(data_.get(), leg, sign * r.magnitude_n);
+    } else {
+      ActivePush& p = pushes_[fired_[k]];
+      p.body = segment_body_[s];
+      p.site = segment_site_[s];
+      p.force = r.magnitude_n * r.event.direction;
+      p.until_s = r.event.duration_s < 0 ? -1 : time_ + r.event.duration_s;
+      p.active = true;
+    }
+  }
+}
+
+TickStatus ExoSimulation::Step(const JointTargets& targets) {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
+  fired_count_ = scheduler_.Empty() ? 0 : scheduler_.Update(time_, Cycles(), ExoFlexion(), fired_);
+  StartFiredEvents();
+  for (int s = 0; s < substeps_; ++s) {
+    ComputeTorques(targets);
+    ApplyExternalForces();
+    mj_step(m, d);
+  }
+  time_ += config_.control_dt;
+  for (ActivePush& p : pushes_) {
+    if (p.active && p.until_s >= 0 && time_ >= p.until_s) p.active = false;
+  }
+  interaction_.Update(d, config_.control_dt);
+  reference_ = gait_->At(Cycles());
+  // forces of the last substep are what acted on the state just computed
+  balance_.Update(m, d, applied_force_);
+  for (int i = 0; i < m->nq; ++i) {
+    if (!std::isfinite(d->qpos[i])) return TickStatus::kNonFinite;
+  }
+  UpdateFallAndTouchdown();
+  return fallen_ ? TickStatus::kFallen : TickStatus::kOk;
+}
+
+void ExoSimulation::UpdateFallAndTouchdown() {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  bool right_loaded = false;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const int g = m->geom_bodyid[c.geom1] == 0 ? c.geom2 : c.geom1;
+    if (m->geom_bodyid[c.geom1] != 0 && m->geom_bodyid[c.geom2] != 0) continue;
+    if (!geom_is_foot_[g]) fallen_ = true;
+    if (m->geom_bodyid[g] == right_foot_body_) right_loaded = true;
+  }
+  if (right_loaded && !right_foot_loaded_) ++touchdowns_;
+  right_foot_loaded_ = right_loaded;
+  if (d->qpos[2] < config_.fall_height_m) fallen_ = true;
+}
+
+bool ExoSimulation::PushActive() const {
+  return std::any_of(pushes_.begin(), pushes_.end(), [](const ActivePush& p) { return p.active; });
+}
+
+void ExoSimulation::ReleasePerturbations() {
+  for (ActivePush& p : pushes_) {
+    if (p.until_s < 0) p.active = false;
+  }
+  interaction_.Stop();
+}
+
+std::array<double, kExoJointCount> ExoSimulation::ExoAngles() const {
+  std::array<double, kExoJointCount> a;
+  for (std::size_t e = 0; e < kExoJointCount; ++e) a[e] = JointAngle(kExoJointIndex[e]);
+  return a;
+}
+
+std::array<double, kExoJointCount> ExoSimulation::ExoFlexion() const {
+  std::array<double, kExoJointCount> a = ExoAngles();
+  for (std::size_t e = 0; e < kExoJointCount; ++e) a[e] = ClinicalFlexion(static_cast<ExoJoint>(e), a[e]);
+  return a;
+}
+
+Eigen::Vector3d ExoSimulation::PelvisPosition() const { return Eigen::Vector3d(data_->qpos); }
+Eigen::Vector3d ExoSimulation::PelvisVelocity() const { return Eigen::Vector3d(data_->qvel); }
+Eigen::Vector3d ExoSimulation::PelvisAngularVelocity() const { return Eigen::Vector3d(data_->qvel + 3); }
+Eigen::Matrix3d ExoSimulation::PelvisRotation() const {
+  return Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(data_->xmat + 9 * pelvis_body_);
+}
+
+}  // namespace exo

@@ -1,0 +1,148 @@
+#pragma once
+// The human-exoskeleton system in MuJoCo: PD servos on all 30 joints, the exoskeleton drives'
+// limits, external forces (interaction force, perturbations, body-weight support), balance
+// and fall detection. The physics that every controller and the RL environment share.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/gait/reference_gait.h"
+#include "core/sim/balance.h"
+#include "core/sim/interaction_force.h"
+#include "core/sim/mujoco_handles.h"
+#include "core/sim/protocol.h"
+
+namespace exo {
+
+/// Limits of one exoskeleton drive (hip_y and knee_y): a harmonic-drive joint actuator of the
+/// class used in research exoskeletons. Torque falls linearly to 0 at the no-load speed when
+/// the motor drives in the direction of motion; braking has the full torque.
+struct ExoDriveLimits {
+  double peak_torque_nm = 150;    ///< N m at the joint
+  double no_load_speed_rad_s = 8;  ///< rad/s at the joint
+};
+
+/// Simulation settings. Rates: physics step from the MJCF (5 ms), control step control_dt.
+struct SimConfig {
+  std::string model_path = DefaultModelPath();
+  double friction = 1.0;             ///< ground sliding friction (curriculum: 1.0, 1.7)
+  double body_weight_support = 0.0;  ///< harness: upward force at the pelvis, share of m g, [0, 0.5]
+  double control_dt = 0.02;          ///< control period, s (50 Hz); a multiple of the timestep
+  double fall_height_m = 0.55;       ///< pelvis below this height is a fall
+  double initial_height_offset_m = 0.01;  ///< lift at reset so no foot starts in the floor
+  ExoDriveLimits drive;
+  InteractionForceConfig force;
+  BalanceConfig balance;
+
+  /// Throws std::invalid_argument naming the field, value and range if a value is out of range.
+  void Validate() const;
+};
+
+/// PD targets for the 30 joints (model order, core/gait/joints.h): rad and rad/s.
+struct JointTargets {
+  std::array<double, kJointCount> q{};
+  std::array<double, kJointCount> qd{};
+};
+
+/// Status of one control step.
+enum class TickStatus { kOk, kFallen, kNonFinite };
+
+/// One simulated human-exoskeleton system. Not thread-safe: one thread steps it. Step() does
+/// not allocate.
+class ExoSimulation {
+ public:
+  /// Loads the model and prepares ids. Throws std::runtime_error / std::invalid_argument.
+  ExoSimulation(const SimConfig& config, std::shared_ptr<const ReferenceGait> gait);
+
+  /// Reference-state initialisation: the clip's pose and velocity at `phase`, pelvis at x = 0.
+  void Reset(double phase);
+  /// Installs a perturbation protocol (a copy) and draws its random choices from `seed`; every
+  /// later Reset re-arms it with the same draws.
+  void SetProtocol(const Protocol& protocol, uint64_t seed);
+  /// Advances one control period with PD servos towards `targets`.
+  TickStatus Step(const JointTargets& targets);
+
+  /// Gains of joint i (model order): kp in N m/rad, kd in N m s/rad (kd lives in the MJCF's
+  /// joint damping, integrated implicitly). Changing kd changes the model's damping.
+  void SetGains(std::size_t joint, double kp, double kd);
+  double Kp(std::size_t joint) const { return kp_[joint]; }
+  double Kd(std::size_t joint) const;
+
+  // --- state, valid after Reset and every Step ---
+  double Time() const { return time_; }
+  /// Reference progress in gait cycles since phase 0 of the clip (phase0 + t / T).
+  double Cycles() const { return phase0_ + time_ / gait_->CycleDuration(); }
+  /// Reference phase in [0, 1).
+  double Phase() const { return WrapPhase(Cycles()); }
+  /// Right-foot touchdowns since reset (the model's own gait cycles).
+  int Touchdowns() const { return touchdowns_; }
+  const GaitState& Reference() const { return reference_; }
+  double JointAngle(std::size_t joint) const { return data_->qpos[qpos_adr_[joint]]; }
+  double JointVelocity(std::size_t joint) const { return data_->qvel[dof_adr_[joint]]; }
+  /// Exo joint angles in ExoJoint order, model convention.
+  std::array<double, kExoJointCount> ExoAngles() const;
+  /// Clinical flexion of the exo joints, ExoJoint order.
+  std::array<double, kExoJointCount> ExoFlexion() const;
+  Eigen::Vector3d PelvisPosition() const;
+  Eigen::Vector3d PelvisVelocity() const;        ///< world, m/s
+  Eigen::Vector3d PelvisAngularVelocity() const; ///< pelvis frame, rad/s
+  Eigen::Matrix3d PelvisRotation() const;
+  const BalanceState& Balance() const { return balance_.State(); }
+  InteractionForceModel& Interaction() { return interaction_; }
+  const InteractionForceModel& Interaction() const { return interaction_; }
+  bool Fallen() const { return fallen_; }
+  /// True while a push perturbation acts.
+  bool PushActive() const;
+  const PerturbationScheduler& Scheduler() const { return scheduler_; }
+  /// Events fired by the last Step (indices into Scheduler().Events()).
+  std::size_t FiredCount() const { return fired_count_; }
+  std::size_t Fired(std::size_t i) const { return fired_[i]; }
+  /// Ends every perturbation that lasts "until released".
+  void ReleasePerturbations();
+  const ReferenceGait& Gait() const { return *gait_; }
+  const SimConfig& Config() const { return config_; }
+  const mjModel* Model() const { return model_.get(); }
+  const mjData* Data() const { return data_.get(); }
+  /// Total mass of the model, kg.
+  double TotalMass() const { return total_mass_; }
+
+ private:
+  struct ActivePush {
+    int body = -1, site = -1;
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();
+    double until_s = 0;  // < 0: until released
+    bool active = false;
+  };
+  void ApplyExternalForces();
+  void ComputeTorques(const JointTargets& targets);
+  void StartFiredEvents();
+  void UpdateFallAndTouchdown();
+
+  SimConfig config_;
+  std::shared_ptr<const ReferenceGait> gait_;
+  MjModelPtr model_;
+  MjDataPtr data_;
+  BalanceEstimator balance_;
+  InteractionForceModel interaction_;
+  PerturbationScheduler scheduler_;
+  std::array<int, kJointCount> qpos_adr_{}, dof_adr_{}, actuator_{};
+  std::array<double, kJointCount> kp_{}, torque_limit_{};
+  std::array<int, 5> segment_body_{}, segment_site_{};
+  std::vector<bool> geom_is_foot_;
+  std::array<ActivePush, PerturbationScheduler::kMaxEvents> pushes_{};
+  std::array<std::size_t, PerturbationScheduler::kMaxEvents> fired_{};
+  std::size_t fired_count_ = 0;
+  int pelvis_body_ = -1, right_foot_body_ = -1, substeps_ = 1;
+  double total_mass_ = 0, time_ = 0, phase0_ = 0;
+  Eigen::Vector3d applied_force_ = Eigen::Vector3d::Zero();
+  GaitState reference_;
+  bool fallen_ = false, right_foot_loaded_ = false;
+  int touchdowns_ = 0;
+  uint64_t protocol_seed_ = 0;
+};
+
+}  // namespace exo

@@ -1,0 +1,52 @@
+#pragma once
+// Observation and action spec of the BDMG (paper §2.1), versioned: a model file records the
+// spec version it was trained with and refuses to load against another.
+//
+// Decision: the paper's 78 inputs cannot hold what §2.1 lists (30 q̂ + 30 q + 30 q̇ alone are
+// 90). Spec v1 keeps every listed quantity and adds what a floating base needs to balance
+// (orientation, phase); pelvis x, y are left out (walking is translation invariant), ZMP and
+// support centre are relative to the pelvis in the heading frame (yaw removed).
+//
+// Observation v1 (112 floats):
+//   [0, 30)    q̂: reference joint angles at the current phase, rad        (S_c)
+//   [30, 60)   q: joint angles, rad
+//   [60, 90)   q̇ × 0.1: joint velocities, rad/s scaled
+//   [90]       pelvis height, m                                            (p_b)
+//   [91, 94)   pelvis linear velocity, heading frame, m/s                  (ṗ_b)
+//   [94, 97)   pelvis angular velocity, pelvis frame, rad/s (gyro)         (ω_b)
+//   [97, 100)  world up vector in the pelvis frame (orientation)
+//   [100, 102) ZMP - pelvis, heading frame x, y, m                         (p_m)
+//   [102, 104) support-polygon centre - pelvis, heading frame, m          (p_u)
+//   [104]      b (1 inside, 0 outside)                                    (b)
+//   [105]      f_x / 100 N                                                 (f_x)
+//   [106, 110) force-bearing segment one-hot (right thigh, left thigh, right shank, left shank)
+//   [110, 112) sin, cos of 2π·phase
+//
+// Action v1 (60 floats, clipped to [-1, 1]): residuals around the reference (§2.1's target
+// positions and velocities of the 30 joints):
+//   target q_i  = q̂_i  + 0.4 rad   × a_i        (i < 30)
+//   target q̇_i = q̂̇_i + 2.0 rad/s × a_{30+i}
+// The untrained policy (a = 0) is therefore whole-body position control of the reference.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "core/sim/exo_simulation.h"
+
+namespace exo {
+
+inline constexpr uint32_t kObservationSpecVersion = 1;
+inline constexpr std::size_t kObservationSize = 112;
+inline constexpr std::size_t kActionSize = 60;
+inline constexpr double kActionPositionScale = 0.4;  ///< rad per unit action
+inline constexpr double kActionVelocityScale = 2.0;  ///< rad/s per unit action
+
+/// Writes the spec-v1 observation of `sim` into `out` (kObservationSize floats). No allocation.
+void BuildObservation(const ExoSimulation& sim, float* out);
+/// Turns a spec-v1 action (kActionSize floats) into PD targets around the reference of `sim`.
+/// Non-finite entries count as 0. No allocation.
+void ActionToTargets(const ExoSimulation& sim, const float* action, JointTargets* targets);
+/// Targets equal to the reference (position control of all 30 joints).
+void ReferenceTargets(const ExoSimulation& sim, JointTargets* targets);
+
+}  // namespace exo

@@ -30,7 +30,7 @@ enable_testing()
 
 # one target per folder; the order follows the dependency rule of DESIGN.md
 set(EXO_FOLDERS
-  core/geometry core/render core/gait core/sim core/nn core/control core/learn core/metrics core/session core/hw
+  core/geometry core/render core/gait core/nn core/control core/sim core/learn core/metrics core/session core/hw
   database ui app)
 foreach(folder IN LISTS EXO_FOLDERS)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${folder}/CMakeLists.txt)

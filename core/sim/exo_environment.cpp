@@ -36,7 +36,12 @@ void ExoEnvironment::Reset(uint64_t seed, float* observation) {
   const double phase = unit(rng_) < config_.reference_start_share ? unit(rng_) : 0.0;
   sim_.Reset(phase);
   steps_ = 0;
-  BuildObservation(sim_, observation);
+  Observe(observation);
+}
+
+void ExoEnvironment::Observe(float* observation) {
+  sim_.FillState(&state_);
+  BuildObservation(state_, sim_.Reference(), sim_.Phase(), observation);
 }
 
 StepResult ExoEnvironment::Step(const float* action, float* observation) {
@@ -51,7 +56,7 @@ StepResult ExoEnvironment::Step(const float* action, float* observation) {
     }
   }
   const double previous_x = sim_.PelvisPosition().x();
-  ActionToTargets(sim_, action, &targets_);
+  ActionToTargets(sim_.Reference(), action, &targets_);
   const TickStatus status = sim_.Step(targets_);
   last_ = ComputeRewards(sim_, previous_x);
   ++steps_;
@@ -59,7 +64,7 @@ StepResult ExoEnvironment::Step(const float* action, float* observation) {
   result.terminated = status != TickStatus::kOk;
   result.reward = status == TickStatus::kNonFinite ? 0.0 : last_.Total(config_.stage);
   result.truncated = !result.terminated && steps_ >= max_steps_;
-  BuildObservation(sim_, observation);
+  Observe(observation);
   if (status == TickStatus::kNonFinite) {
     for (std::size_t i = 0; i < kObservationSize; ++i) observation[i] = 0.0f;
   }

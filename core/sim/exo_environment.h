@@ -8,7 +8,7 @@
 #include "core/sim/curriculum.h"
 #include "core/sim/environment.h"
 #include "core/sim/exo_simulation.h"
-#include "core/sim/observation.h"
+#include "core/control/observation.h"
 
 namespace exo {
 
@@ -47,10 +47,13 @@ class ExoEnvironment final : public Environment {
   ExoSimulation& Simulation() { return sim_; }
 
  private:
+  void Observe(float* observation);
+
   ExoEnvironmentConfig config_;
   ExoSimulation sim_;
   std::mt19937_64 rng_;
   JointTargets targets_;
+  RobotState state_;
   RewardTerms last_;
   int steps_ = 0, max_steps_ = 0;
 };

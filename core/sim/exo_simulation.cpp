@@ -274,3 +274,35 @@ Eigen::Matrix3d ExoSimulation::PelvisRotation() const {
 }
 
 }  // namespace exo
+
+namespace exo {
+
+void ExoSimulation::FillState(RobotState* s) const {
+  s->time_s = time_;
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    s->q[i] = JointAngle(i);
+    s->qd[i] = JointVelocity(i);
+  }
+  s->pelvis_pos = PelvisPosition();
+  s->pelvis_vel = PelvisVelocity();
+  s->pelvis_gyro = PelvisAngularVelocity();
+  s->pelvis_rot = PelvisRotation();
+  const BalanceState& b = Balance();
+  s->zmp = b.zmp;
+  s->cop = b.cop;
+  s->support = b.support;
+  s->support_centre = b.support_centre;
+  s->zmp_support_scale = b.support_scale;
+  s->zmp_margin_m = b.zmp_margin;
+  s->xcom_margin_m = b.xcom_margin;
+  s->inside = b.inside;
+  s->force_local = interaction_.LocalForce();
+  s->force_n = interaction_.Magnitude();
+  s->force_f_max = interaction_.FMax();
+  s->force_leg = interaction_.Leg();
+  s->perturbed = PushActive() || interaction_.Active();
+  s->fallen = fallen_;
+  s->touchdowns = touchdowns_;
+}
+
+}  // namespace exo

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "core/control/robot_state.h"
 #include "core/gait/reference_gait.h"
 #include "core/sim/balance.h"
 #include "core/sim/interaction_force.h"
@@ -42,12 +43,6 @@ struct SimConfig {
   void Validate() const;
 };
 
-/// PD targets for the 30 joints (model order, core/gait/joints.h): rad and rad/s.
-struct JointTargets {
-  std::array<double, kJointCount> q{};
-  std::array<double, kJointCount> qd{};
-};
-
 /// Status of one control step.
 enum class TickStatus { kOk, kFallen, kNonFinite };
 
@@ -71,6 +66,9 @@ class ExoSimulation {
   void SetGains(std::size_t joint, double kp, double kd);
   double Kp(std::size_t joint) const { return kp_[joint]; }
   double Kd(std::size_t joint) const;
+
+  /// Copies the measured state for a controller. No allocation.
+  void FillState(RobotState* state) const;
 
   // --- state, valid after Reset and every Step ---
   double Time() const { return time_; }

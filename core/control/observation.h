@@ -31,7 +31,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/sim/exo_simulation.h"
+#include "core/control/robot_state.h"
+#include "core/gait/reference_gait.h"
 
 namespace exo {
 
@@ -41,12 +42,13 @@ inline constexpr std::size_t kActionSize = 60;
 inline constexpr double kActionPositionScale = 0.4;  ///< rad per unit action
 inline constexpr double kActionVelocityScale = 2.0;  ///< rad/s per unit action
 
-/// Writes the spec-v1 observation of `sim` into `out` (kObservationSize floats). No allocation.
-void BuildObservation(const ExoSimulation& sim, float* out);
-/// Turns a spec-v1 action (kActionSize floats) into PD targets around the reference of `sim`.
+/// Writes the spec-v1 observation into `out` (kObservationSize floats); `reference` is the
+/// reference at the state's phase, `phase` in [0, 1). No allocation; any thread.
+void BuildObservation(const RobotState& state, const GaitState& reference, double phase, float* out);
+/// Turns a spec-v1 action (kActionSize floats) into PD targets around `reference`.
 /// Non-finite entries count as 0. No allocation.
-void ActionToTargets(const ExoSimulation& sim, const float* action, JointTargets* targets);
+void ActionToTargets(const GaitState& reference, const float* action, JointTargets* targets);
 /// Targets equal to the reference (position control of all 30 joints).
-void ReferenceTargets(const ExoSimulation& sim, JointTargets* targets);
+void ReferenceTargets(const GaitState& reference, JointTargets* targets);
 
 }  // namespace exo

@@ -1,0 +1,2 @@
+exo_add_library(control observation.cpp position_controller.cpp bdmg_controller.cpp)
+target_link_libraries(exo_control PUBLIC exo::nn exo::gait exo::geometry Eigen3::Eigen)

@@ -1,0 +1,48 @@
+#pragma once
+// What a controller sees of the human-exoskeleton system at one tick, whichever backend
+// (MuJoCo or the CAN bus) measured it. Plain, fixed-size value type: filled without allocating.
+
+#include <array>
+
+#include <Eigen/Core>
+
+#include "core/geometry/convex_polygon.h"
+#include "core/gait/joints.h"
+#include "core/metrics/sample.h"
+
+namespace exo {
+
+/// Measured state. World frame z-up, SI units, joint angles in the model convention.
+struct RobotState {
+  double time_s = 0;                               ///< backend time since session start
+  std::array<double, kJointCount> q{};             ///< joint angles, rad (hardware: exo joints
+                                                   ///< measured, others estimated)
+  std::array<double, kJointCount> qd{};            ///< joint velocities, rad/s
+  Eigen::Vector3d pelvis_pos = Eigen::Vector3d::Zero();    ///< m
+  Eigen::Vector3d pelvis_vel = Eigen::Vector3d::Zero();    ///< m/s, world
+  Eigen::Vector3d pelvis_gyro = Eigen::Vector3d::Zero();   ///< rad/s, pelvis frame
+  Eigen::Matrix3d pelvis_rot = Eigen::Matrix3d::Identity();  ///< pelvis to world
+  Eigen::Vector2d zmp = Eigen::Vector2d::Zero();   ///< cart-table ZMP
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero();   ///< centre of pressure
+  ConvexPolygon support;                           ///< support polygon
+  Eigen::Vector2d support_centre = Eigen::Vector2d::Zero();
+  double zmp_support_scale = 0;                    ///< see ConvexPolygon::SupportScale
+  double zmp_margin_m = 0;                         ///< + inside
+  double xcom_margin_m = 0;                        ///< + inside
+  bool inside = false;                             ///< b (debounced)
+  Eigen::Vector3d force_local = Eigen::Vector3d::Zero();  ///< interaction force, joint frame, N
+  double force_n = 0;                              ///< |F|, the paper's f_x
+  double force_f_max = 300;                        ///< f_max of the loaded segment, N
+  ForceLeg force_leg = ForceLeg::kNone;
+  bool perturbed = false;                          ///< a perturbation acts
+  bool fallen = false;                             ///< DESIGN.md "Fall"
+  int touchdowns = 0;                              ///< right-foot touchdowns since start
+};
+
+/// PD targets for the 30 joints (model order, core/gait/joints.h): rad and rad/s.
+struct JointTargets {
+  std::array<double, kJointCount> q{};
+  std::array<double, kJointCount> qd{};
+};
+
+}  // namespace exo

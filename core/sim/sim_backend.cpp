@@ -1,0 +1,64 @@
+#include "core/sim/sim_backend.h"
+
+#include <cstdio>
+
+namespace exo {
+
+SimBackend::SimBackend(std::unique_ptr<ExoSimulation> sim, double start_phase) : sim_(std::move(sim)) {
+  sim_->Reset(start_phase);
+}
+
+BackendStatus SimBackend::Read(RobotState* state) noexcept {
+  sim_->FillState(state);
+  return state->fallen ? BackendStatus::kFallen : BackendStatus::kOk;
+}
+
+BackendStatus SimBackend::Apply(const JointTargets& targets) noexcept {
+  if (holding_) {
+    // hold: keep the position of the moment the hold began, with zero target velocity
+    switch (sim_->Step(hold_)) {
+      case TickStatus::kNonFinite: return BackendStatus::kNonFinite;
+      case TickStatus::kFallen: return BackendStatus::kFallen;
+      case TickStatus::kOk: return BackendStatus::kOk;
+    }
+  }
+  const TickStatus s = sim_->Step(targets);
+  pending_fired_ = sim_->FiredCount();
+  switch (s) {
+    case TickStatus::kNonFinite: return BackendStatus::kNonFinite;
+    case TickStatus::kFallen: return BackendStatus::kFallen;
+    case TickStatus::kOk: break;
+  }
+  return BackendStatus::kOk;
+}
+
+void SimBackend::Hold() noexcept {
+  if (holding_) return;
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    hold_.q[i] = sim_->JointAngle(i);
+    hold_.qd[i] = 0;
+  }
+  holding_ = true;
+}
+
+std::size_t SimBackend::TakeEvents(SessionEvent* out, std::size_t max) noexcept {
+  std::size_t n = 0;
+  const double t = sim_->Time();
+  for (std::size_t k = 0; k < pending_fired_ && n < max; ++k) {
+    const ResolvedPerturbation& r = sim_->Scheduler().Events()[sim_->Fired(k)];
+    char text[96];
+    std::snprintf(text, sizeof(text), "%s %.0f N on %s", PerturbationKindName(r.event.kind),
+                  r.magnitude_n, SegmentName(r.segment));
+    out[n++] = SessionEvent::Make(t, EventType::kPerturbationStart, text,
+                                  static_cast<int32_t>(sim_->Fired(k)), r.magnitude_n);
+  }
+  pending_fired_ = 0;
+  const bool active = sim_->Interaction().Active();
+  if (interaction_was_active_ && !active && n < max) {
+    out[n++] = SessionEvent::Make(t, EventType::kPerturbationEnd, "interaction force below f_min");
+  }
+  interaction_was_active_ = active;
+  return n;
+}
+
+}  // namespace exo

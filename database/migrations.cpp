@@ -43,16 +43,20 @@ CREATE TABLE perturbation_events (
   id INTEGER PRIMARY KEY,
   protocol_id INTEGER NOT NULL REFERENCES protocols(id) ON DELETE CASCADE,
   ordinal INTEGER NOT NULL,
+  kind TEXT NOT NULL CHECK (kind IN ('push', 'interaction')),
   trigger_kind TEXT NOT NULL CHECK (trigger_kind IN ('time', 'phase', 'joint_angle')),
   trigger_value REAL NOT NULL,
+  trigger_value_max REAL,
+  trigger_cycle INTEGER NOT NULL DEFAULT 0,
+  trigger_rising INTEGER NOT NULL DEFAULT 1,
   trigger_joint TEXT NOT NULL DEFAULT '',
-  segment TEXT NOT NULL
-    CHECK (segment IN ('left_thigh', 'right_thigh', 'left_shank', 'right_shank', 'pelvis')),
+  segment TEXT NOT NULL,  -- one segment name, or alternatives separated by '|'
   magnitude_n REAL NOT NULL,
+  magnitude_max_n REAL,
   direction_x REAL NOT NULL,
   direction_y REAL NOT NULL,
   direction_z REAL NOT NULL,
-  duration_s REAL NOT NULL,
+  duration_s REAL NOT NULL,  -- negative: until released
   UNIQUE (protocol_id, ordinal)
 ) STRICT;
 

@@ -7,28 +7,7 @@
 
 namespace exo {
 
-namespace {
-
-bool SameEvents(const std::vector<ProtocolEventRow>& a, const std::vector<ProtocolEventRow>& b) {
-  if (a.size() != b.size()) {
-    return false;
-  }
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const ProtocolEventRow& x = a[i];
-    const ProtocolEventRow& y = b[i];
-    if (x.trigger_kind != y.trigger_kind || x.trigger_value != y.trigger_value ||
-        x.trigger_joint != y.trigger_joint || x.segment != y.segment ||
-        x.magnitude_n != y.magnitude_n || x.direction != y.direction ||
-        x.duration_s != y.duration_s) {
-      return false;
-    }
-  }
-  return true;
-}
-
-}  // namespace
-
-void ProtocolRepository::CheckNameFree(const Protocol& protocol) const {
+void ProtocolRepository::CheckNameFree(const ProtocolRecord& protocol) const {
   Statement query = db_.Prepare("SELECT id FROM protocols WHERE name = ? AND id <> ?");
   query.BindAll(protocol.name, protocol.id);
   if (query.Step()) {
@@ -41,23 +20,26 @@ void ProtocolRepository::CheckNameFree(const Protocol& protocol) const {
 void ProtocolRepository::InsertEvents(int64_t protocol_id,
                                       const std::vector<ProtocolEventRow>& events) const {
   Statement insert = db_.Prepare(
-      "INSERT INTO perturbation_events (protocol_id, ordinal, trigger_kind, trigger_value, "
-      "trigger_joint, segment, magnitude_n, direction_x, direction_y, direction_z, duration_s) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "INSERT INTO perturbation_events (protocol_id, ordinal, kind, trigger_kind, trigger_value, "
+      "trigger_value_max, trigger_cycle, trigger_rising, trigger_joint, segment, magnitude_n, "
+      "magnitude_max_n, direction_x, direction_y, direction_z, duration_s) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   for (std::size_t i = 0; i < events.size(); ++i) {
     const ProtocolEventRow& e = events[i];
-    insert.BindAll(protocol_id, i, e.trigger_kind, e.trigger_value, e.trigger_joint, e.segment,
-                   e.magnitude_n, e.direction[0], e.direction[1], e.direction[2], e.duration_s);
+    insert.BindAll(protocol_id, i, e.kind, e.trigger_kind, e.trigger_value, e.trigger_value_max,
+                   e.trigger_cycle, e.trigger_rising, e.trigger_joint, e.segment, e.magnitude_n,
+                   e.magnitude_max_n, e.direction[0], e.direction[1], e.direction[2],
+                   e.duration_s);
     insert.Run();
     insert.Reset();
   }
 }
 
-int64_t ProtocolRepository::Add(const Protocol& protocol, std::string_view who) {
+int64_t ProtocolRepository::Add(const ProtocolRecord& protocol, std::string_view who) {
   ValidateActor(who);
   ValidateProtocol(protocol);
   Transaction tx(db_);
-  Protocol p = protocol;
+  ProtocolRecord p = protocol;
   p.id = 0;
   CheckNameFree(p);
   const std::string now = UtcTimestamp();
@@ -75,11 +57,11 @@ int64_t ProtocolRepository::Add(const Protocol& protocol, std::string_view who) 
   return id;
 }
 
-bool ProtocolRepository::Update(const Protocol& protocol, std::string_view who) {
+bool ProtocolRepository::Update(const ProtocolRecord& protocol, std::string_view who) {
   ValidateActor(who);
   ValidateProtocol(protocol);
   Transaction tx(db_);
-  const Protocol old = Get(protocol.id);
+  const ProtocolRecord old = Get(protocol.id);
   std::string diff;
   auto add = [&diff](const std::string& item) { diff += (diff.empty() ? "" : "; ") + item; };
   if (old.name != protocol.name) {
@@ -91,7 +73,7 @@ bool ProtocolRepository::Update(const Protocol& protocol, std::string_view who) 
   if (old.json != protocol.json) {
     add("json changed");
   }
-  if (!SameEvents(old.events, protocol.events)) {
+  if (old.events != protocol.events) {
     add("events changed (" + std::to_string(old.events.size()) + " -> " +
         std::to_string(protocol.events.size()) + ")");
   }
@@ -124,7 +106,7 @@ bool ProtocolRepository::Update(const Protocol& protocol, std::string_view who) 
 void ProtocolRepository::Remove(int64_t id, std::string_view who) {
   ValidateActor(who);
   Transaction tx(db_);
-  const Protocol old = Get(id);
+  const ProtocolRecord old = Get(id);
   Statement used = db_.Prepare("SELECT count(*) FROM sessions WHERE protocol_id = ?");
   used.BindAll(id);
   used.Step();
@@ -139,26 +121,32 @@ void ProtocolRepository::Remove(int64_t id, std::string_view who) {
 
 std::vector<ProtocolEventRow> ProtocolRepository::ReadEvents(int64_t protocol_id) const {
   Statement query = db_.Prepare(
-      "SELECT trigger_kind, trigger_value, trigger_joint, segment, magnitude_n, direction_x, "
+      "SELECT kind, trigger_kind, trigger_value, trigger_value_max, trigger_cycle, "
+      "trigger_rising, trigger_joint, segment, magnitude_n, magnitude_max_n, direction_x, "
       "direction_y, direction_z, duration_s FROM perturbation_events WHERE protocol_id = ? "
       "ORDER BY ordinal");
   query.BindAll(protocol_id);
   std::vector<ProtocolEventRow> events;
   while (query.Step()) {
     ProtocolEventRow e;
-    e.trigger_kind = query.Text(0);
-    e.trigger_value = query.Double(1);
-    e.trigger_joint = query.Text(2);
-    e.segment = query.Text(3);
-    e.magnitude_n = query.Double(4);
-    e.direction = {query.Double(5), query.Double(6), query.Double(7)};
-    e.duration_s = query.Double(8);
+    e.kind = query.Text(0);
+    e.trigger_kind = query.Text(1);
+    e.trigger_value = query.Double(2);
+    e.trigger_value_max = query.OptionalDouble(3);
+    e.trigger_cycle = static_cast<int>(query.Int64(4));
+    e.trigger_rising = query.Int64(5) != 0;
+    e.trigger_joint = query.Text(6);
+    e.segment = query.Text(7);
+    e.magnitude_n = query.Double(8);
+    e.magnitude_max_n = query.OptionalDouble(9);
+    e.direction = {query.Double(10), query.Double(11), query.Double(12)};
+    e.duration_s = query.Double(13);
     events.push_back(e);
   }
   return events;
 }
 
-std::vector<Protocol> ProtocolRepository::Query(std::string_view where,
+std::vector<ProtocolRecord> ProtocolRepository::Query(std::string_view where,
                                                 std::optional<int64_t> id,
                                                 std::optional<std::string_view> name) const {
   Statement query = db_.Prepare(
@@ -169,9 +157,9 @@ std::vector<Protocol> ProtocolRepository::Query(std::string_view where,
   } else if (name) {
     query.Bind(1, *name);
   }
-  std::vector<Protocol> protocols;
+  std::vector<ProtocolRecord> protocols;
   while (query.Step()) {
-    Protocol p;
+    ProtocolRecord p;
     p.id = query.Int64(0);
     p.name = query.Text(1);
     p.description = query.Text(2);
@@ -180,37 +168,37 @@ std::vector<Protocol> ProtocolRepository::Query(std::string_view where,
     p.updated_at = query.Text(5);
     protocols.push_back(std::move(p));
   }
-  for (Protocol& p : protocols) {
+  for (ProtocolRecord& p : protocols) {
     p.events = ReadEvents(p.id);
   }
   return protocols;
 }
 
-std::optional<Protocol> ProtocolRepository::Find(int64_t id) const {
-  std::vector<Protocol> found = Query("WHERE id = ?", id, std::nullopt);
+std::optional<ProtocolRecord> ProtocolRepository::Find(int64_t id) const {
+  std::vector<ProtocolRecord> found = Query("WHERE id = ?", id, std::nullopt);
   if (found.empty()) {
     return std::nullopt;
   }
   return found.front();
 }
 
-std::optional<Protocol> ProtocolRepository::FindByName(std::string_view name) const {
-  std::vector<Protocol> found = Query("WHERE name = ?", std::nullopt, name);
+std::optional<ProtocolRecord> ProtocolRepository::FindByName(std::string_view name) const {
+  std::vector<ProtocolRecord> found = Query("WHERE name = ?", std::nullopt, name);
   if (found.empty()) {
     return std::nullopt;
   }
   return found.front();
 }
 
-Protocol ProtocolRepository::Get(int64_t id) const {
-  std::optional<Protocol> protocol = Find(id);
+ProtocolRecord ProtocolRepository::Get(int64_t id) const {
+  std::optional<ProtocolRecord> protocol = Find(id);
   if (!protocol) {
     throw DatabaseError("database " + db_.path() + ": no protocol with id " + std::to_string(id));
   }
   return *protocol;
 }
 
-std::vector<Protocol> ProtocolRepository::List() const {
+std::vector<ProtocolRecord> ProtocolRepository::List() const {
   return Query("", std::nullopt, std::nullopt);
 }
 

@@ -22,28 +22,28 @@ class ProtocolRepository {
 
   /// Stores `protocol` with its events and returns the new id. Throws ValidationError (invalid
   /// field or event, name already in use, case-insensitive) and DatabaseError.
-  int64_t Add(const Protocol& protocol, std::string_view who);
+  int64_t Add(const ProtocolRecord& protocol, std::string_view who);
   /// Replaces the protocol protocol.id (name, description, JSON, events). Returns false,
   /// writing nothing, when nothing changed. Throws ValidationError, and DatabaseError when it
   /// does not exist or a started session uses it.
-  bool Update(const Protocol& protocol, std::string_view who);
+  bool Update(const ProtocolRecord& protocol, std::string_view who);
   /// Deletes a protocol no session uses. Throws DatabaseError otherwise.
   void Remove(int64_t id, std::string_view who);
 
-  std::optional<Protocol> Find(int64_t id) const;
-  std::optional<Protocol> FindByName(std::string_view name) const;
+  std::optional<ProtocolRecord> Find(int64_t id) const;
+  std::optional<ProtocolRecord> FindByName(std::string_view name) const;
   /// Throws DatabaseError when there is no protocol `id`.
-  Protocol Get(int64_t id) const;
+  ProtocolRecord Get(int64_t id) const;
   /// All protocols with their events, ordered by name.
-  std::vector<Protocol> List() const;
+  std::vector<ProtocolRecord> List() const;
   /// The stored summary count of events of protocol `id` (protocols.event_count).
   int64_t EventCount(int64_t id) const;
 
  private:
-  void CheckNameFree(const Protocol& protocol) const;
+  void CheckNameFree(const ProtocolRecord& protocol) const;
   void InsertEvents(int64_t protocol_id, const std::vector<ProtocolEventRow>& events) const;
   std::vector<ProtocolEventRow> ReadEvents(int64_t protocol_id) const;
-  std::vector<Protocol> Query(std::string_view where, std::optional<int64_t> id,
+  std::vector<ProtocolRecord> Query(std::string_view where, std::optional<int64_t> id,
                               std::optional<std::string_view> name) const;
 
   const Database& db_;

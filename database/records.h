@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/metrics/metric_value.h"  // MetricValue, the row of a session metric
+
 namespace exo {
 
 /// Sex as recorded in the patient file.
@@ -34,20 +36,38 @@ struct Patient {
   std::string updated_at;             ///< ISO-8601 UTC, set by the repository
 };
 
-/// One perturbation event of a protocol, as parsed by core/sim from the protocol's JSON and
-/// stored row by row in perturbation_events (DESIGN.md "Perturbation protocols are data").
+/// One perturbation event of a protocol, as parsed by core/sim (core/sim/protocol.h) from the
+/// protocol's JSON and stored row by row in perturbation_events, so protocols can be queried
+/// without parsing JSON (DESIGN.md "Perturbation protocols are data"). The JSON text stays the
+/// authoritative definition.
 struct ProtocolEventRow {
+  std::string kind = "push";          ///< "push" | "interaction" (core/sim PerturbationKind)
   std::string trigger_kind = "time";  ///< "time" | "phase" | "joint_angle"
-  double trigger_value = 0;  ///< time: session time, s; phase: gait phase [0, 1); joint_angle: rad
-  std::string trigger_joint;  ///< joint_angle only: a name of kJointNames ("right_hip_y")
-  std::string segment = "right_thigh";  ///< left_thigh|right_thigh|left_shank|right_shank|pelvis
-  double magnitude_n = 0;               ///< force magnitude, N
-  std::array<double, 3> direction{1, 0, 0};  ///< unit vector, world frame (x fwd, y left, z up)
-  double duration_s = 0;                ///< s; negative = until released
+  /// time: session time, s; phase: gait phase [0, 1); joint_angle: threshold angle, rad, in the
+  /// JSON's convention (core/sim: clinical flexion).
+  double trigger_value = 0;
+  /// Upper end when the value is drawn per session from [trigger_value, max] (time triggers);
+  /// unset when fixed.
+  std::optional<double> trigger_value_max;
+  int trigger_cycle = 0;        ///< phase only: gait cycle index, counted from 0
+  bool trigger_rising = true;   ///< joint_angle only: crossing direction
+  /// joint_angle only: an ExoJoint key ("right_hip") or a model joint name ("right_hip_y");
+  /// empty for other triggers.
+  std::string trigger_joint;
+  /// left_thigh|right_thigh|left_shank|right_shank|pelvis; alternatives separated by '|' when
+  /// one is drawn per session ("right_thigh|right_shank").
+  std::string segment = "right_thigh";
+  double magnitude_n = 0;                 ///< force magnitude (or lower end of a range), N
+  std::optional<double> magnitude_max_n;  ///< upper end when drawn per session, N
+  std::array<double, 3> direction{0, 0, -1};  ///< unit vector, world frame (x fwd, y left, z up)
+  double duration_s = 0.2;                ///< s; negative = until released
+
+  bool operator==(const ProtocolEventRow&) const = default;
 };
 
-/// A perturbation protocol: the JSON text owned by core/sim, stored verbatim, and its events.
-struct Protocol {
+/// A stored perturbation protocol: the JSON text owned by core/sim (core/sim/protocol.h, whose
+/// parsed form is exo::Protocol), stored verbatim, and its events as rows.
+struct ProtocolRecord {
   int64_t id = 0;
   std::string name;          ///< unique (case-insensitive)
   std::string description;
@@ -103,13 +123,6 @@ struct SessionRecord {
   std::string notes;
   int64_t dropped_samples = 0;  ///< samples the recorder's queue could not take
   int64_t dropped_events = 0;   ///< events the recorder's queue could not take
-};
-
-/// One per-session metric ("dtw_left_hip", 3.27, "rad·s"). A NaN value (undefined) round-trips.
-struct MetricValue {
-  std::string name;
-  double value = 0;
-  std::string unit;
 };
 
 /// One row of the append-only audit log.

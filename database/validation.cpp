@@ -50,71 +50,109 @@ bool IsOneOf(std::string_view value, std::initializer_list<std::string_view> nam
   return false;
 }
 
-void CheckEvent(const ProtocolEventRow& e, std::size_t index) {
-  const std::string prefix = "events[" + std::to_string(index) + "].";
-  const char* record = "protocol";
+std::string EventPrefix(std::size_t index) { return "events[" + std::to_string(index) + "]."; }
+
+[[noreturn]] void EventError(std::size_t index, const char* field, const std::string& what) {
+  const std::string name = EventPrefix(index) + field;
+  throw ValidationError(name, "protocol " + name + " " + what);
+}
+
+void CheckEventRange(std::size_t index, const char* field, double value, double lo, double hi,
+                     const char* unit) {
+  CheckRange("protocol", EventPrefix(index) + field, value, lo, hi, unit);
+}
+
+bool IsSegmentName(std::string_view name) {
+  return IsOneOf(name, {"left_thigh", "right_thigh", "left_shank", "right_shank", "pelvis"});
+}
+
+bool IsJointName(std::string_view name) {
+  for (std::string_view key : kExoJointKeys) {
+    if (key == name) {
+      return true;
+    }
+  }
+  for (std::string_view joint : kJointNames) {
+    if (joint == name) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void CheckEvent(const ProtocolEventRow& e, std::size_t i) {
+  if (!IsOneOf(e.kind, {"push", "interaction"})) {
+    EventError(i, "kind", "= '" + e.kind + "' is not one of push, interaction");
+  }
   if (!IsOneOf(e.trigger_kind, {"time", "phase", "joint_angle"})) {
-    throw ValidationError(prefix + "trigger_kind",
-                          std::string(record) + " " + prefix + "trigger_kind = '" +
-                              e.trigger_kind + "' is not one of time, phase, joint_angle");
+    EventError(i, "trigger_kind",
+               "= '" + e.trigger_kind + "' is not one of time, phase, joint_angle");
   }
   if (e.trigger_kind == "time") {
-    CheckRange(record, prefix + "trigger_value", e.trigger_value, 0, limits::kMaxTriggerTimeS,
-               "s");
-  } else if (e.trigger_kind == "phase") {
+    CheckEventRange(i, "trigger_value", e.trigger_value, 0, limits::kMaxTriggerTimeS, "s");
+    if (e.trigger_value_max) {
+      CheckEventRange(i, "trigger_value_max", *e.trigger_value_max, e.trigger_value,
+                      limits::kMaxTriggerTimeS, "s");
+    }
+  } else if (e.trigger_value_max) {
+    EventError(i, "trigger_value_max", "must be unset for a " + e.trigger_kind + " trigger");
+  }
+  if (e.trigger_kind == "phase") {
     if (!(e.trigger_value >= 0 && e.trigger_value < 1)) {
-      throw ValidationError(prefix + "trigger_value", std::string(record) + " " + prefix +
-                                                          "trigger_value = " +
-                                                          Number(e.trigger_value) +
-                                                          " is outside [0, 1) (gait phase)");
+      EventError(i, "trigger_value",
+                 "= " + Number(e.trigger_value) + " is outside [0, 1) (gait phase)");
     }
-  } else {
-    CheckRange(record, prefix + "trigger_value", e.trigger_value, -limits::kMaxJointTriggerRad,
-               limits::kMaxJointTriggerRad, "rad");
-    bool known = false;
-    for (std::string_view name : kJointNames) {
-      known = known || name == e.trigger_joint;
-    }
-    if (!known) {
-      throw ValidationError(prefix + "trigger_joint",
-                            std::string(record) + " " + prefix + "trigger_joint = '" +
-                                e.trigger_joint +
-                                "' is not a joint name of the model (e.g. right_hip_y)");
-    }
+    CheckEventRange(i, "trigger_cycle", e.trigger_cycle, 0, limits::kMaxGaitCycles, "");
   }
-  if (e.trigger_kind != "joint_angle" && !e.trigger_joint.empty()) {
-    throw ValidationError(prefix + "trigger_joint",
-                          std::string(record) + " " + prefix + "trigger_joint = '" +
-                              e.trigger_joint + "' must be empty for a " + e.trigger_kind +
-                              " trigger");
+  if (e.trigger_kind == "joint_angle") {
+    CheckEventRange(i, "trigger_value", e.trigger_value, -limits::kMaxJointTriggerRad,
+                    limits::kMaxJointTriggerRad, "rad");
+    if (!IsJointName(e.trigger_joint)) {
+      EventError(i, "trigger_joint",
+                 "= '" + e.trigger_joint +
+                     "' is not a joint (an exoskeleton joint such as right_hip, or a model "
+                     "joint such as right_hip_y)");
+    }
+  } else if (!e.trigger_joint.empty()) {
+    EventError(i, "trigger_joint",
+               "= '" + e.trigger_joint + "' must be empty for a " + e.trigger_kind + " trigger");
   }
-  if (!IsOneOf(e.segment, {"left_thigh", "right_thigh", "left_shank", "right_shank", "pelvis"})) {
-    throw ValidationError(prefix + "segment",
-                          std::string(record) + " " + prefix + "segment = '" + e.segment +
-                              "' is not one of left_thigh, right_thigh, left_shank, "
-                              "right_shank, pelvis");
+  for (std::size_t start = 0;;) {
+    const std::size_t bar = e.segment.find('|', start);
+    const std::size_t length = bar == std::string::npos ? std::string::npos : bar - start;
+    if (!IsSegmentName(std::string_view(e.segment).substr(start, length))) {
+      EventError(i, "segment",
+                 "= '" + e.segment +
+                     "' is not one of left_thigh, right_thigh, left_shank, right_shank, pelvis "
+                     "(alternatives separated by '|')");
+    }
+    if (bar == std::string::npos) {
+      break;
+    }
+    start = bar + 1;
   }
   if (!(e.magnitude_n > 0 && e.magnitude_n <= limits::kMaxPerturbationN)) {
-    throw ValidationError(prefix + "magnitude_n",
-                          std::string(record) + " " + prefix + "magnitude_n = " +
-                              Number(e.magnitude_n) + " is outside (0, " +
-                              Number(limits::kMaxPerturbationN) + "] N");
+    EventError(i, "magnitude_n",
+               "= " + Number(e.magnitude_n) + " is outside (0, " +
+                   Number(limits::kMaxPerturbationN) + "] N");
+  }
+  if (e.magnitude_max_n) {
+    CheckEventRange(i, "magnitude_max_n", *e.magnitude_max_n, e.magnitude_n,
+                    limits::kMaxPerturbationN, "N");
   }
   const double norm = std::sqrt(e.direction[0] * e.direction[0] +
                                 e.direction[1] * e.direction[1] +
                                 e.direction[2] * e.direction[2]);
   if (!(std::abs(norm - 1) <= limits::kUnitTolerance)) {
-    throw ValidationError(prefix + "direction",
-                          std::string(record) + " " + prefix + "direction (" +
-                              Number(e.direction[0]) + ", " + Number(e.direction[1]) + ", " +
-                              Number(e.direction[2]) + ") has length " + Number(norm) +
-                              ", expected a unit vector");
+    EventError(i, "direction",
+               "(" + Number(e.direction[0]) + ", " + Number(e.direction[1]) + ", " +
+                   Number(e.direction[2]) + ") has length " + Number(norm) +
+                   ", expected a unit vector");
   }
   if (!(std::isfinite(e.duration_s) && e.duration_s != 0)) {
-    throw ValidationError(prefix + "duration_s",
-                          std::string(record) + " " + prefix + "duration_s = " +
-                              Number(e.duration_s) +
-                              " is invalid: expected > 0 s, or < 0 for until released");
+    EventError(i, "duration_s",
+               "= " + Number(e.duration_s) +
+                   " is invalid: expected > 0 s, or < 0 for until released");
   }
 }
 
@@ -162,7 +200,7 @@ void ValidatePatient(const Patient& p) {
   }
 }
 
-void ValidateProtocol(const Protocol& protocol) {
+void ValidateProtocol(const ProtocolRecord& protocol) {
   if (IsBlank(protocol.name)) {
     throw ValidationError("name", "protocol name is empty");
   }

@@ -37,9 +37,11 @@ int CurrentUtcYear();
 void ValidatePatient(const Patient& patient);
 
 /// Throws ValidationError for a protocol without a name or JSON text, or for the first invalid
-/// event (`events[i]` is named in the message): trigger kind, trigger value range, joint name
-/// for joint_angle triggers, segment, magnitude (0, 1000] N, unit direction, duration != 0.
-void ValidateProtocol(const Protocol& protocol);
+/// event (the field is named "events[i].<member>"): kind, trigger kind, trigger value range
+/// (time [0, 86400] s, phase [0, 1), joint angle [-pi, pi] rad) and its optional upper end,
+/// trigger cycle, joint name for joint_angle triggers only, segment(s), magnitude (0, 1000] N
+/// and its optional upper end, unit direction, duration != 0.
+void ValidateProtocol(const ProtocolRecord& protocol);
 
 /// Throws ValidationError for invalid session parameters: controller non-empty, exactly one of
 /// duration_s (0, 4 h] and gait_cycles [1, 10000], speed, support, friction and force limits in

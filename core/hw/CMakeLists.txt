@@ -1,0 +1,6 @@
+# exo::hw — CANopen CiA 402 master over Qt SerialBus, drive and sensor simulators (DESIGN.md
+# "Hardware behind an interface"). QtCore + QtSerialBus only, no Widgets.
+exo_add_library(hw
+  sdo_codec.cpp sdo_abort.cpp sdo_client.cpp sdo_server.cpp object_dictionary.cpp
+  emcy.cpp cia402.cpp pdo_mapping.cpp drive_config.cpp sensor_frames.cpp)
+target_link_libraries(exo_hw PUBLIC Qt6::Core Qt6::SerialBus)

@@ -6,6 +6,7 @@
 // Model: $EXO_BENCH_MODEL (an MJCF path, e.g. resources/model/exo_human.xml, camera tracking
 // its "pelvis" body, or its first body if it has none) or an inline humanoid-ish scene.
 #include <benchmark/benchmark.h>
+#include <mujoco/mujoco.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -14,8 +15,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 #include "core/render/offscreen_renderer.h"
 
@@ -86,7 +85,9 @@ ModelPtr LoadBenchModel() {
   char error[1000] = "";
   if (const char* path = std::getenv("EXO_BENCH_MODEL"); path && *path) {
     ModelPtr m(mj_loadXML(path, nullptr, error, sizeof(error)));
-    if (!m) throw std::runtime_error(std::string("EXO_BENCH_MODEL ") + path + ": " + error);
+    if (!m) {
+      throw std::runtime_error(std::string("EXO_BENCH_MODEL ") + path + ": " + error);
+    }
     return m;
   }
   auto vfs = std::make_unique<mjVFS>();
@@ -96,7 +97,9 @@ ModelPtr LoadBenchModel() {
               sizeof(kHumanoidish) - 1);
   ModelPtr m(mj_loadXML("bench.xml", vfs.get(), error, sizeof(error)));
   mj_deleteVFS(vfs.get());
-  if (!m) throw std::runtime_error(std::string("inline bench model: ") + error);
+  if (!m) {
+    throw std::runtime_error(std::string("inline bench model: ") + error);
+  }
   return m;
 }
 
@@ -118,19 +121,29 @@ void BM_Render(benchmark::State& state) {
   int frame = 0;
   for (auto _ : state) {
     const double t = frame++ / 30.0;
-    for (int j = 7; j < model->nq; ++j) qpos[j] = model->qpos0[j] + 0.3 * std::sin(6 * t + j);
-    if (model->nq >= 7 && model->jnt_type[0] == mjJNT_FREE) qpos[0] = model->qpos0[0] + 1.2 * t;
+    for (int j = 7; j < model->nq; ++j) {
+      qpos[j] = model->qpos0[j] + 0.3 * std::sin(6 * t + j);
+    }
+    if (model->nq >= 7 && model->jnt_type[0] == mjJNT_FREE) {
+      qpos[0] = model->qpos0[0] + 1.2 * t;
+    }
     benchmark::DoNotOptimize(renderer.RenderFromQpos(qpos.data()).data());
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 }  // namespace
 
 // args: shadows+reflections (0/1), multisamples
-BENCHMARK(BM_Render)->ArgNames({"effects", "msaa"})
-    ->Args({0, 0})->Args({0, 4})->Args({1, 0})->Args({1, 4})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_Render)
+    ->ArgNames({"effects", "msaa"})
+    ->Args({0, 0})
+    ->Args({0, 4})
+    ->Args({1, 0})
+    ->Args({1, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3.0);
 
 BENCHMARK_MAIN();

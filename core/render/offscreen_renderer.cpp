@@ -91,7 +91,8 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height
     g.context_made = true;
     mjr_setBuffer(mjFB_OFFSCREEN, &g.context);
     if (g.context.currentBuffer != mjFB_OFFSCREEN) {
-      throw std::runtime_error("OffscreenRenderer: the OpenGL context has no offscreen framebuffer");
+      throw std::runtime_error(
+          "OffscreenRenderer: the OpenGL context has no offscreen framebuffer");
     }
     SetEffects(options_.shadows, options_.reflections);
     g.scene.flags[mjRND_SKYBOX] = options_.skybox ? 1 : 0;
@@ -99,8 +100,12 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height
     SetCameraView(options_.azimuth_deg, options_.elevation_deg, options_.distance_m);
     rgb_.assign(static_cast<std::size_t>(width) * height * 3, 0);
   } catch (...) {
-    if (g.context_made) mjr_freeContext(&g.context);
-    if (g.scene_made) mjv_freeScene(&g.scene);
+    if (g.context_made) {
+      mjr_freeContext(&g.context);
+    }
+    if (g.scene_made) {
+      mjv_freeScene(&g.scene);
+    }
     OSMesaDestroyContext(g.osmesa);
     throw;
   }
@@ -132,8 +137,7 @@ void OffscreenRenderer::CheckThread(const char* what) const {
   }
 }
 
-void OffscreenRenderer::SetCameraView(double azimuth_deg, double elevation_deg,
-                                      double distance_m) {
+void OffscreenRenderer::SetCameraView(double azimuth_deg, double elevation_deg, double distance_m) {
   CheckThread("SetCameraView");
   gl_->camera.azimuth = azimuth_deg;
   gl_->camera.elevation = elevation_deg;

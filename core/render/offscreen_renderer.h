@@ -9,13 +9,13 @@
 // of the pose (qpos), so a UI or recorder thread copies qpos under a short lock, releases the
 // lock, and calls RenderFromQpos() — as MuJoCo's `simulate` does.
 
+#include <mujoco/mujoco.h>
+
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 namespace exo {
 

@@ -25,8 +25,7 @@ void PutChunk(std::vector<uint8_t>& out, const char (&type)[5], const uint8_t* d
   const std::size_t type_at = out.size();
   out.insert(out.end(), type, type + 4);
   out.insert(out.end(), data, data + size);
-  const uLong crc = crc32(crc32(0L, Z_NULL, 0), out.data() + type_at,
-                          static_cast<uInt>(4 + size));
+  const uLong crc = crc32(crc32(0L, Z_NULL, 0), out.data() + type_at, static_cast<uInt>(4 + size));
   PutU32(out, static_cast<uint32_t>(crc));
 }
 
@@ -39,10 +38,9 @@ std::vector<uint8_t> EncodePng(std::span<const uint8_t> rgb, int width, int heig
   }
   const std::size_t row = static_cast<std::size_t>(width) * 3;
   if (rgb.size() != row * static_cast<std::size_t>(height)) {
-    throw std::invalid_argument("EncodePng: " + std::to_string(rgb.size()) +
-                                " bytes for a " + std::to_string(width) + "x" +
-                                std::to_string(height) + " RGB image, expected " +
-                                std::to_string(row * height));
+    throw std::invalid_argument("EncodePng: " + std::to_string(rgb.size()) + " bytes for a " +
+                                std::to_string(width) + "x" + std::to_string(height) +
+                                " RGB image, expected " + std::to_string(row * height));
   }
   // scanlines, each prefixed by its filter type (0: none)
   std::vector<uint8_t> raw((row + 1) * height);
@@ -52,8 +50,8 @@ std::vector<uint8_t> EncodePng(std::span<const uint8_t> rgb, int width, int heig
   }
   uLongf packed_size = compressBound(static_cast<uLong>(raw.size()));
   std::vector<uint8_t> packed(packed_size);
-  const int z = compress2(packed.data(), &packed_size, raw.data(),
-                          static_cast<uLong>(raw.size()), Z_DEFAULT_COMPRESSION);
+  const int z = compress2(packed.data(), &packed_size, raw.data(), static_cast<uLong>(raw.size()),
+                          Z_DEFAULT_COMPRESSION);
   if (z != Z_OK) {
     throw std::runtime_error("EncodePng: zlib compress2 failed with code " + std::to_string(z));
   }
@@ -63,7 +61,8 @@ std::vector<uint8_t> EncodePng(std::span<const uint8_t> rgb, int width, int heig
   std::vector<uint8_t> ihdr;
   PutU32(ihdr, static_cast<uint32_t>(width));
   PutU32(ihdr, static_cast<uint32_t>(height));
-  ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});  // bit depth, colour type RGB, deflate, filter, no interlace
+  ihdr.insert(ihdr.end(),
+              {8, 2, 0, 0, 0});  // bit depth, colour type RGB, deflate, filter, no interlace
   PutChunk(png, "IHDR", ihdr.data(), ihdr.size());
   PutChunk(png, "IDAT", packed.data(), packed_size);
   PutChunk(png, "IEND", nullptr, 0);

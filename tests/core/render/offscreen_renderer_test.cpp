@@ -1,4 +1,8 @@
 // Offscreen renderer on an inline scene: a grey floor, a red box on a free joint, a light.
+#include "core/render/offscreen_renderer.h"
+
+#include <mujoco/mujoco.h>
+
 #include <QtTest>
 #include <cmath>
 #include <cstdlib>
@@ -9,9 +13,6 @@
 #include <thread>
 #include <vector>
 
-#include <mujoco/mujoco.h>
-
-#include "core/render/offscreen_renderer.h"
 #include "core/render/png_writer.h"
 
 namespace {
@@ -50,7 +51,9 @@ std::unique_ptr<mjModel, ModelDeleter> LoadScene() {
   std::unique_ptr<mjModel, ModelDeleter> m(
       mj_loadXML("scene.xml", vfs.get(), error, sizeof(error)));
   mj_deleteVFS(vfs.get());
-  if (!m) throw std::runtime_error(std::string("scene: ") + error);
+  if (!m) {
+    throw std::runtime_error(std::string("scene: ") + error);
+  }
   return m;
 }
 
@@ -112,7 +115,9 @@ double Variance(const std::vector<uint8_t>& rgb) {
 
 double RowMean(const std::vector<uint8_t>& rgb, int y) {
   double sum = 0;
-  for (int i = 0; i < kWidth * 3; ++i) sum += rgb[static_cast<std::size_t>(y) * kWidth * 3 + i];
+  for (int i = 0; i < kWidth * 3; ++i) {
+    sum += rgb[static_cast<std::size_t>(y) * kWidth * 3 + i];
+  }
   return sum / (kWidth * 3);
 }
 
@@ -135,7 +140,8 @@ class OffscreenRendererTest : public QObject {
     QVERIFY2(variance > 200, qPrintable(QString("pixel variance %1").arg(variance)));
     const RedBlob red = FindRed(rgb);
     // the box (0.4 m at 2 m) spans roughly a quarter of the image height
-    QVERIFY2(red.count > kWidth * kHeight / 50, qPrintable(QString("red pixels %1").arg(red.count)));
+    QVERIFY2(red.count > kWidth * kHeight / 50,
+             qPrintable(QString("red pixels %1").arg(red.count)));
     // the tracking camera looks at the box: it sits near the image centre
     QVERIFY2(std::abs(red.cx - kWidth / 2.0) < 10 && std::abs(red.cy - kHeight / 2.0) < 10,
              qPrintable(QString("red centroid %1, %2").arg(red.cx).arg(red.cy)));
@@ -146,8 +152,8 @@ class OffscreenRendererTest : public QObject {
     exo::OffscreenRenderer renderer(model_.get(), kWidth, kHeight, BoxView());
     const auto& rgb = renderer.RenderFromQpos(model_->qpos0);
     QVERIFY2(RowMean(rgb, kHeight - 1) > RowMean(rgb, 0) + 20,
-             qPrintable(QString("bottom %1 top %2").arg(RowMean(rgb, kHeight - 1))
-                            .arg(RowMean(rgb, 0))));
+             qPrintable(
+                 QString("bottom %1 top %2").arg(RowMean(rgb, kHeight - 1)).arg(RowMean(rgb, 0))));
   }
 
   void trackingCameraFollowsTheBody() {
@@ -189,7 +195,9 @@ class OffscreenRendererTest : public QObject {
     Dump(shadowed, "shadow");
     std::size_t darker = 0;
     for (std::size_t i = 0; i < plain.size(); i += 3) {
-      if (shadowed[i] + 30 < plain[i]) ++darker;
+      if (shadowed[i] + 30 < plain[i]) {
+        ++darker;
+      }
     }
     QVERIFY2(darker > 50, qPrintable(QString("pixels darkened by the shadow: %1").arg(darker)));
   }

@@ -1,5 +1,7 @@
 // PNG writer: the file is a valid PNG whose decoded pixels equal the input (decoded here with
 // zlib, independently of the writer's chunk code).
+#include "core/render/png_writer.h"
+
 #include <zlib.h>
 
 #include <QTemporaryDir>
@@ -11,8 +13,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include "core/render/png_writer.h"
 
 namespace {
 
@@ -41,9 +41,13 @@ DecodedPng Decode(const std::vector<uint8_t>& file) {
   while (at + 12 <= file.size()) {
     const uint32_t length = ReadU32(file, at);
     const std::string type(file.begin() + at + 4, file.begin() + at + 8);
-    if (at + 12 + length > file.size()) throw std::runtime_error("truncated chunk " + type);
+    if (at + 12 + length > file.size()) {
+      throw std::runtime_error("truncated chunk " + type);
+    }
     const uLong crc = crc32(crc32(0L, Z_NULL, 0), file.data() + at + 4, 4 + length);
-    if (crc != ReadU32(file, at + 8 + length)) throw std::runtime_error("bad CRC in " + type);
+    if (crc != ReadU32(file, at + 8 + length)) {
+      throw std::runtime_error("bad CRC in " + type);
+    }
     const uint8_t* data = file.data() + at + 8;
     png.chunks.push_back(type);
     if (type == "IHDR") {
@@ -57,7 +61,9 @@ DecodedPng Decode(const std::vector<uint8_t>& file) {
     }
     at += 12 + length;
   }
-  if (at != file.size()) throw std::runtime_error("trailing bytes");
+  if (at != file.size()) {
+    throw std::runtime_error("trailing bytes");
+  }
   const std::size_t row = png.width * 3;
   std::vector<uint8_t> raw((row + 1) * png.height);
   uLongf raw_size = raw.size();
@@ -66,7 +72,9 @@ DecodedPng Decode(const std::vector<uint8_t>& file) {
     throw std::runtime_error("IDAT does not inflate to the image size");
   }
   for (uint32_t y = 0; y < png.height; ++y) {
-    if (raw[y * (row + 1)] != 0) throw std::runtime_error("unexpected filter type");
+    if (raw[y * (row + 1)] != 0) {
+      throw std::runtime_error("unexpected filter type");
+    }
     png.rgb.insert(png.rgb.end(), raw.begin() + y * (row + 1) + 1,
                    raw.begin() + (y + 1) * (row + 1));
   }
@@ -97,7 +105,9 @@ class PngWriterTest : public QObject {
     QFETCH(int, height);
     std::mt19937 rng(7);
     std::vector<uint8_t> rgb(static_cast<std::size_t>(width) * height * 3);
-    for (auto& v : rgb) v = static_cast<uint8_t>(rng());
+    for (auto& v : rgb) {
+      v = static_cast<uint8_t>(rng());
+    }
     QTemporaryDir dir;
     QVERIFY(dir.isValid());
     const std::string path = dir.filePath("image.png").toStdString();

@@ -3,8 +3,9 @@
 // report figures and the UI's live view (DESIGN.md "Threading": rendering).
 //
 // Thread rule: an OSMesa context is current in one thread only. An OffscreenRenderer belongs to
-// the thread that constructed it: every member function, the destructor included, must be called
-// from that thread (checked on every call; a call from another thread throws std::logic_error).
+// the thread that constructed it: every member function that draws or changes the view, and the
+// destructor, must be called from that thread (checked on every call; a call from another thread
+// throws std::logic_error). The const getters only read plain members.
 // The renderer never touches the simulation's mjData: it owns a private mjData and draws a copy
 // of the pose (qpos), so a UI or recorder thread copies qpos under a short lock, releases the
 // lock, and calls RenderFromQpos() — as MuJoCo's `simulate` does.

@@ -9,7 +9,7 @@ PACKAGES=(
   qt6-base-dev qt6-charts-dev qt6-serialbus-dev  # Qt 6: Core Gui Widgets PrintSupport Test, Charts, SerialBus
   libqt6opengl6-dev libxkbcommon-dev             # needed by Qt6Charts' CMake package
   libqt6serialbus6-bin                           # canbusutil, an independent CAN peer
-  libmujoco-dev libosmesa6-dev                   # physics and offscreen rendering
+  libmujoco-dev libqhull-dev libosmesa6-dev      # physics (its CMake target needs qhull headers), offscreen rendering
   libeigen3-dev libsqlite3-dev zlib1g-dev        # linear algebra, database, PNG compression
   nlohmann-json3-dev                             # JSON: protocols, gait clip, CLI output
   libbenchmark-dev                               # bench/

@@ -1,0 +1,3 @@
+# Executables; the only place that constructs and connects the parts (DESIGN.md).
+add_subdirectory(wiring)
+add_subdirectory(cli)

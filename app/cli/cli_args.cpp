@@ -1,0 +1,75 @@
+#include "app/cli/cli_args.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+namespace exo::cli {
+
+Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& known,
+           const std::set<std::string>& flags) {
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    const std::string& a = argv[i];
+    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
+    const std::string name = a.substr(2);
+    if (flags.count(name)) {
+      flags_.insert(name);
+      continue;
+    }
+    if (!known.count(name)) {
+      std::string list;
+      for (const auto& k : known) list += " --" + k;
+      for (const auto& f : flags) list += " --" + f;
+      throw UsageError("unknown option '" + a + "'; options:" + list);
+    }
+    if (i + 1 >= argv.size()) throw UsageError("option '" + a + "' needs a value");
+    values_[name] = argv[++i];
+  }
+}
+
+std::string Args::String(const std::string& name, const std::string& fallback) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? fallback : it->second;
+}
+
+std::optional<std::string> Args::Optional(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+double Args::Number(const std::string& name, double fallback, double lo, double hi) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(it->second.c_str(), &end);
+  if (end == it->second.c_str() || *end != '\0' || errno != 0 || !std::isfinite(v)) {
+    throw UsageError("--" + name + " expects a number, got '" + it->second + "'");
+  }
+  if (v < lo || v > hi) {
+    std::ostringstream s;
+    s << "--" << name << " " << it->second << " is out of range [" << lo << ", " << hi << "]";
+    throw UsageError(s.str());
+  }
+  return v;
+}
+
+long long Args::Integer(const std::string& name, long long fallback, long long lo, long long hi) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(it->second.c_str(), &end, 10);
+  if (end == it->second.c_str() || *end != '\0' || errno != 0) {
+    throw UsageError("--" + name + " expects an integer, got '" + it->second + "'");
+  }
+  if (v < lo || v > hi) {
+    throw UsageError("--" + name + " " + it->second + " is out of range [" + std::to_string(lo) +
+                     ", " + std::to_string(hi) + "]");
+  }
+  return v;
+}
+
+}  // namespace exo::cli

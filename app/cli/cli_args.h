@@ -1,0 +1,37 @@
+#pragma once
+// Command-line options of exobalance-cli: "--name value" pairs and "--flag" switches.
+
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace exo::cli {
+
+/// A usage error: the CLI prints the message and exits with code 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Parsed options of one subcommand. Every accessor validates and throws UsageError naming
+/// the option, the value and the expected range.
+class Args {
+ public:
+  /// `flags` are the switches that take no value; every other "--name" takes one.
+  Args(const std::vector<std::string>& argv, const std::set<std::string>& known_options,
+       const std::set<std::string>& flags);
+  bool Flag(const std::string& name) const { return flags_.count(name) > 0; }
+  bool Has(const std::string& name) const { return values_.count(name) > 0; }
+  std::string String(const std::string& name, const std::string& fallback) const;
+  std::optional<std::string> Optional(const std::string& name) const;
+  double Number(const std::string& name, double fallback, double lo, double hi) const;
+  long long Integer(const std::string& name, long long fallback, long long lo, long long hi) const;
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::set<std::string> flags_;
+};
+
+}  // namespace exo::cli

@@ -1,0 +1,13 @@
+#pragma once
+// Subcommands of exobalance-cli. Each returns the process exit code; UsageError -> 2.
+
+#include <string>
+#include <vector>
+
+namespace exo::cli {
+
+int Simulate(const std::vector<std::string>& args);
+int Evaluate(const std::vector<std::string>& args);
+int Train(const std::vector<std::string>& args);
+
+}  // namespace exo::cli

@@ -1,0 +1,49 @@
+// exobalance-cli: the command-line face of ExoBalance.
+
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "app/cli/cli_args.h"
+#include "app/cli/commands.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: exobalance-cli <command> [options]\n"
+    "  simulate --controller position|bdmg [--protocol FILE] [--seconds S] [--seed N]\n"
+    "           [--friction F] [--frames DIR] [--json] [--model FILE] [--bws SHARE]\n"
+    "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--json]\n"
+    "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL]\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string command = argv[1];
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  const std::map<std::string, int (*)(const std::vector<std::string>&)> commands = {
+      {"simulate", exo::cli::Simulate}, {"evaluate", exo::cli::Evaluate}, {"train", exo::cli::Train}};
+  if (command == "--help" || command == "help") {
+    std::cout << kUsage;
+    return 0;
+  }
+  auto it = commands.find(command);
+  if (it == commands.end()) {
+    std::cerr << "exobalance-cli: unknown command '" << command << "'\n" << kUsage;
+    return 2;
+  }
+  try {
+    return it->second(args);
+  } catch (const exo::cli::UsageError& e) {
+    std::cerr << "exobalance-cli " << command << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "exobalance-cli " << command << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,4 @@
+# The wiring shared by the executables: builds controllers by name, runs simulated sessions.
+add_library(exo_app_wiring STATIC controllers.cpp simulated_session.cpp frame_writer.cpp)
+target_link_libraries(exo_app_wiring PUBLIC exo::session exo::sim exo::control exo::render exo::metrics)
+target_compile_definitions(exo_app_wiring PUBLIC EXO_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")

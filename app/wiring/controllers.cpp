@@ -1,0 +1,49 @@
+#include "app/wiring/controllers.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace exo::app {
+
+const std::vector<std::string>& ControllerNames() {
+  static const std::vector<std::string> names = {"position", "bdmg"};
+  return names;
+}
+
+std::string DefaultBdmgModelPath() { return std::string(EXO_MODELS_DIR) + "/bdmg/bdmg.policy"; }
+
+ControllerSet MakeControllers(const std::string& name, const std::optional<std::string>& model_path,
+                              WearerChoice wearer) {
+  bool known = false;
+  std::string list;
+  for (const auto& n : ControllerNames()) {
+    known |= n == name;
+    list += (list.empty() ? "" : ", ") + n;
+  }
+  if (!known) throw std::invalid_argument("unknown controller '" + name + "'; known: " + list);
+
+  const std::string path = model_path.value_or(DefaultBdmgModelPath());
+  const bool needs_policy = name != "position" || wearer == WearerChoice::kBdmg;
+  const bool policy_available = model_path.has_value() || std::filesystem::exists(path);
+  ControllerSet set;
+  if (needs_policy || (wearer == WearerChoice::kAuto && policy_available)) {
+    if (!std::filesystem::exists(path)) {
+      throw std::runtime_error("controller '" + name + "' needs a BDMG model; '" + path +
+                               "' does not exist (train one with 'exobalance-cli train' or pass --model)");
+    }
+    set.policy = std::make_shared<BdmgPolicy>(path);
+  }
+  if (set.policy && wearer != WearerChoice::kReference) {
+    set.wearer = std::make_unique<BdmgWearer>(set.policy);
+  } else {
+    set.wearer = std::make_unique<ReferenceWearer>();
+  }
+  if (name == "position") {
+    set.controller = std::make_unique<PositionController>();
+  } else if (name == "bdmg") {
+    set.controller = std::make_unique<BdmgController>(set.policy);
+  }
+  return set;
+}
+
+}  // namespace exo::app

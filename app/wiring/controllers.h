@@ -1,0 +1,37 @@
+#pragma once
+// Builds controllers and the wearer model by name: the one place that knows every controller.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/control/bdmg_controller.h"
+#include "core/control/controller.h"
+
+namespace exo::app {
+
+/// Names accepted by --controller.
+const std::vector<std::string>& ControllerNames();
+
+/// Path of the shipped BDMG policy (models/bdmg/bdmg.policy).
+std::string DefaultBdmgModelPath();
+
+/// A controller with its wearer model.
+struct ControllerSet {
+  std::shared_ptr<BdmgPolicy> policy;  ///< null when no BDMG is used
+  std::unique_ptr<WearerModel> wearer;
+  std::unique_ptr<Controller> controller;
+};
+
+/// What the wearer's own joints follow: "auto" = the BDMG when a model is available (the
+/// human model of the issue: the BDMG's virtual action space), else the reference.
+enum class WearerChoice { kAuto, kReference, kBdmg };
+
+/// Builds `name` ("position", "bdmg", ...). `model_path` overrides the BDMG model. Throws
+/// std::invalid_argument for an unknown name (listing the known ones) and std::runtime_error
+/// when a needed model file is missing or invalid.
+ControllerSet MakeControllers(const std::string& name, const std::optional<std::string>& model_path,
+                              WearerChoice wearer = WearerChoice::kAuto);
+
+}  // namespace exo::app

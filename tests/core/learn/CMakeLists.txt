@@ -1,0 +1,2 @@
+exo_add_test(gae_test SOURCES gae_test.cpp LIBS exo::learn)
+exo_add_test(trpo_update_test SOURCES trpo_update_test.cpp LIBS exo::learn)

@@ -209,7 +209,7 @@ void ValidateProtocol(const ProtocolRecord& protocol) {
                                       "' starts or ends with a blank");
   }
   if (IsBlank(protocol.json)) {
-    throw ValidationError("json", "protocol '" + protocol.name + "' has no JSON text");
+    throw ValidationError("json", "protocol '" + protocol.name + "': json is empty, expected the protocol file's text");
   }
   for (std::size_t i = 0; i < protocol.events.size(); ++i) {
     CheckEvent(protocol.events[i], i);

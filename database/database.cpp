@@ -62,8 +62,7 @@ void Database::Exec(std::string_view sql) const {
     if (operation.size() > 90) {
       operation = operation.substr(0, 90) + " ...";
     }
-    throw DatabaseError(DatabaseErrorText(path_, operation, cause),
-                        sqlite3_extended_errcode(db_));
+    throw DatabaseError(DatabaseErrorText(path_, operation, cause), sqlite3_extended_errcode(db_));
   }
 }
 
@@ -90,8 +89,8 @@ void Database::CheckFileIsOurs() {
   const int64_t version = QueryInt64(*this, "PRAGMA user_version");
   const int64_t object_count = QueryInt64(*this, "SELECT count(*) FROM sqlite_schema");
 
-  if (application_id != kApplicationId && (application_id != 0 || version != 0 ||
-                                           object_count != 0)) {
+  if (application_id != kApplicationId &&
+      (application_id != 0 || version != 0 || object_count != 0)) {
     throw DatabaseError("file " + path_ + " is not an ExoBalance database: it is an SQLite " +
                         "database of another application (application_id " +
                         std::to_string(application_id) + ", user_version " +
@@ -148,8 +147,7 @@ void Database::Migrate() {
       tx.Commit();
     } catch (const DatabaseError& e) {
       throw DatabaseError("file " + path_ + ": migration " + std::to_string(migration.version) +
-                              " (" + std::string(migration.description) + ") failed: " +
-                              e.what(),
+                              " (" + std::string(migration.description) + ") failed: " + e.what(),
                           e.sqlite_code());
     }
   }
@@ -165,9 +163,8 @@ Transaction::~Transaction() {
     return;
   }
   // a failing rollback leaves SQLite's own automatic rollback, nothing more can be done here
-  sqlite3_exec(db_.handle(),
-               nested_ ? "ROLLBACK TO exo_nested; RELEASE exo_nested" : "ROLLBACK", nullptr,
-               nullptr, nullptr);
+  sqlite3_exec(db_.handle(), nested_ ? "ROLLBACK TO exo_nested; RELEASE exo_nested" : "ROLLBACK",
+               nullptr, nullptr, nullptr);
 }
 
 void Transaction::Commit() {

@@ -156,8 +156,7 @@ void PatientRepository::Remove(int64_t id, std::string_view who) {
 }
 
 std::optional<Patient> PatientRepository::Find(int64_t id) const {
-  Statement query =
-      db_.Prepare("SELECT " + std::string(kColumns) + " FROM patients WHERE id = ?");
+  Statement query = db_.Prepare("SELECT " + std::string(kColumns) + " FROM patients WHERE id = ?");
   query.BindAll(id);
   if (!query.Step()) {
     return std::nullopt;
@@ -184,8 +183,7 @@ Patient PatientRepository::Get(int64_t id) const {
 }
 
 std::vector<Patient> PatientRepository::List() const {
-  Statement query =
-      db_.Prepare("SELECT " + std::string(kColumns) + " FROM patients ORDER BY code");
+  Statement query = db_.Prepare("SELECT " + std::string(kColumns) + " FROM patients ORDER BY code");
   std::vector<Patient> patients;
   while (query.Step()) {
     patients.push_back(ReadPatient(query));

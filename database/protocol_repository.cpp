@@ -28,8 +28,7 @@ void ProtocolRepository::InsertEvents(int64_t protocol_id,
     const ProtocolEventRow& e = events[i];
     insert.BindAll(protocol_id, i, e.kind, e.trigger_kind, e.trigger_value, e.trigger_value_max,
                    e.trigger_cycle, e.trigger_rising, e.trigger_joint, e.segment, e.magnitude_n,
-                   e.magnitude_max_n, e.direction[0], e.direction[1], e.direction[2],
-                   e.duration_s);
+                   e.magnitude_max_n, e.direction[0], e.direction[1], e.direction[2], e.duration_s);
     insert.Run();
     insert.Reset();
   }
@@ -50,9 +49,9 @@ int64_t ProtocolRepository::Add(const ProtocolRecord& protocol, std::string_view
       .Run();
   const int64_t id = db_.LastInsertRowId();
   InsertEvents(id, p.events);
-  AuditLog(db_).Append(who, "protocols", id, "insert",
-                       "created protocol '" + p.name + "' (" + std::to_string(p.events.size()) +
-                           " events)");
+  AuditLog(db_).Append(
+      who, "protocols", id, "insert",
+      "created protocol '" + p.name + "' (" + std::to_string(p.events.size()) + " events)");
   tx.Commit();
   return id;
 }
@@ -80,8 +79,8 @@ bool ProtocolRepository::Update(const ProtocolRecord& protocol, std::string_view
   if (diff.empty()) {
     return false;
   }
-  Statement used = db_.Prepare(
-      "SELECT count(*) FROM sessions WHERE protocol_id = ? AND status <> 'planned'");
+  Statement used =
+      db_.Prepare("SELECT count(*) FROM sessions WHERE protocol_id = ? AND status <> 'planned'");
   used.BindAll(protocol.id);
   used.Step();
   if (const int64_t n = used.Int64(0); n > 0) {
@@ -147,11 +146,11 @@ std::vector<ProtocolEventRow> ProtocolRepository::ReadEvents(int64_t protocol_id
 }
 
 std::vector<ProtocolRecord> ProtocolRepository::Query(std::string_view where,
-                                                std::optional<int64_t> id,
-                                                std::optional<std::string_view> name) const {
-  Statement query = db_.Prepare(
-      "SELECT id, name, description, json, created_at, updated_at FROM protocols " +
-      std::string(where) + " ORDER BY name");
+                                                      std::optional<int64_t> id,
+                                                      std::optional<std::string_view> name) const {
+  Statement query =
+      db_.Prepare("SELECT id, name, description, json, created_at, updated_at FROM protocols " +
+                  std::string(where) + " ORDER BY name");
   if (id) {
     query.Bind(1, *id);
   } else if (name) {

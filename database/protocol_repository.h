@@ -44,7 +44,7 @@ class ProtocolRepository {
   void InsertEvents(int64_t protocol_id, const std::vector<ProtocolEventRow>& events) const;
   std::vector<ProtocolEventRow> ReadEvents(int64_t protocol_id) const;
   std::vector<ProtocolRecord> Query(std::string_view where, std::optional<int64_t> id,
-                              std::optional<std::string_view> name) const;
+                                    std::optional<std::string_view> name) const;
 
   const Database& db_;
 };

@@ -16,8 +16,7 @@ constexpr std::array<std::string_view, 5> kStatusNames = {"planned", "running", 
                                                           "aborted", "interrupted"};
 
 template <typename E, std::size_t N>
-E ParseName(const std::array<std::string_view, N>& names, std::string_view name,
-            const char* what) {
+E ParseName(const std::array<std::string_view, N>& names, std::string_view name, const char* what) {
   for (std::size_t i = 0; i < N; ++i) {
     if (names[i] == name) {
       return static_cast<E>(i);

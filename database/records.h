@@ -21,19 +21,19 @@ enum class AffectedSide { kNone, kLeft, kRight, kBoth };
 /// A registered patient. `id` is 0 until stored.
 struct Patient {
   int64_t id = 0;
-  std::string code;                   ///< clinic's pseudonymous code, unique (case-insensitive)
-  std::string name;                   ///< full name; may be empty for pseudonymised studies
-  int birth_year = 0;                 ///< four-digit year
+  std::string code;    ///< clinic's pseudonymous code, unique (case-insensitive)
+  std::string name;    ///< full name; may be empty for pseudonymised studies
+  int birth_year = 0;  ///< four-digit year
   Sex sex = Sex::kUnspecified;
-  double height_m = 0;                ///< body height, m
-  double weight_kg = 0;               ///< body mass, kg
+  double height_m = 0;                   ///< body height, m
+  double weight_kg = 0;                  ///< body mass, kg
   std::optional<double> thigh_length_m;  ///< hip to knee joint centre, m; unset if not measured
   std::optional<double> shank_length_m;  ///< knee to ankle joint centre, m; unset if not measured
   std::string diagnosis;
   AffectedSide affected_side = AffectedSide::kNone;
   std::string notes;
-  std::string created_at;             ///< ISO-8601 UTC, set by the repository
-  std::string updated_at;             ///< ISO-8601 UTC, set by the repository
+  std::string created_at;  ///< ISO-8601 UTC, set by the repository
+  std::string updated_at;  ///< ISO-8601 UTC, set by the repository
 };
 
 /// One perturbation event of a protocol, as parsed by core/sim (core/sim/protocol.h) from the
@@ -49,18 +49,18 @@ struct ProtocolEventRow {
   /// Upper end when the value is drawn per session from [trigger_value, max] (time triggers);
   /// unset when fixed.
   std::optional<double> trigger_value_max;
-  int trigger_cycle = 0;        ///< phase only: gait cycle index, counted from 0
-  bool trigger_rising = true;   ///< joint_angle only: crossing direction
+  int trigger_cycle = 0;       ///< phase only: gait cycle index, counted from 0
+  bool trigger_rising = true;  ///< joint_angle only: crossing direction
   /// joint_angle only: an ExoJoint key ("right_hip") or a model joint name ("right_hip_y");
   /// empty for other triggers.
   std::string trigger_joint;
   /// left_thigh|right_thigh|left_shank|right_shank|pelvis; alternatives separated by '|' when
   /// one is drawn per session ("right_thigh|right_shank").
   std::string segment = "right_thigh";
-  double magnitude_n = 0;                 ///< force magnitude (or lower end of a range), N
-  std::optional<double> magnitude_max_n;  ///< upper end when drawn per session, N
+  double magnitude_n = 0;                     ///< force magnitude (or lower end of a range), N
+  std::optional<double> magnitude_max_n;      ///< upper end when drawn per session, N
   std::array<double, 3> direction{0, 0, -1};  ///< unit vector, world frame (x fwd, y left, z up)
-  double duration_s = 0.2;                ///< s; negative = until released
+  double duration_s = 0.2;                    ///< s; negative = until released
 
   bool operator==(const ProtocolEventRow&) const = default;
 };
@@ -69,12 +69,12 @@ struct ProtocolEventRow {
 /// parsed form is exo::Protocol), stored verbatim, and its events as rows.
 struct ProtocolRecord {
   int64_t id = 0;
-  std::string name;          ///< unique (case-insensitive)
+  std::string name;  ///< unique (case-insensitive)
   std::string description;
-  std::string json;          ///< the protocol file's text, verbatim
+  std::string json;                      ///< the protocol file's text, verbatim
   std::vector<ProtocolEventRow> events;  ///< parsed events; their count is stored as a summary
-  std::string created_at;    ///< ISO-8601 UTC, set by the repository
-  std::string updated_at;    ///< ISO-8601 UTC, set by the repository
+  std::string created_at;                ///< ISO-8601 UTC, set by the repository
+  std::string updated_at;                ///< ISO-8601 UTC, set by the repository
 };
 
 /// Where a session runs.
@@ -83,7 +83,7 @@ enum class SessionMode { kSimulation, kHardware };
 /// Parameters of one session (a snapshot stored with the session; never shared).
 /// Exactly one of duration_s and gait_cycles is set.
 struct SessionParams {
-  std::string controller;              ///< controller name ("optimal", "position", ...)
+  std::string controller;  ///< controller name ("optimal", "position", ...)
   SessionMode mode = SessionMode::kSimulation;
   std::optional<double> duration_s;    ///< session length, s
   std::optional<int> gait_cycles;      ///< session length in gait cycles
@@ -116,10 +116,10 @@ struct SessionRecord {
   std::optional<int64_t> protocol_id;
   SessionStatus status = SessionStatus::kPlanned;
   SessionParams params;
-  std::string planned_at;   ///< ISO-8601 UTC
-  std::string started_at;   ///< ISO-8601 UTC; empty until running
-  std::string ended_at;     ///< ISO-8601 UTC; empty until completed/aborted (and if interrupted)
-  std::string run_by;       ///< who started it; empty until running
+  std::string planned_at;  ///< ISO-8601 UTC
+  std::string started_at;  ///< ISO-8601 UTC; empty until running
+  std::string ended_at;    ///< ISO-8601 UTC; empty until completed/aborted (and if interrupted)
+  std::string run_by;      ///< who started it; empty until running
   std::string notes;
   int64_t dropped_samples = 0;  ///< samples the recorder's queue could not take
   int64_t dropped_events = 0;   ///< events the recorder's queue could not take
@@ -128,12 +128,12 @@ struct SessionRecord {
 /// One row of the append-only audit log.
 struct AuditEntry {
   int64_t id = 0;
-  std::string at_utc;      ///< ISO-8601 UTC, millisecond resolution
+  std::string at_utc;  ///< ISO-8601 UTC, millisecond resolution
   std::string who;
   std::string table_name;  ///< "patients", "protocols", "sessions"
   int64_t row_id = 0;
-  std::string action;      ///< "insert" | "update" | "delete"
-  std::string change;      ///< short human-readable description of what changed
+  std::string action;  ///< "insert" | "update" | "delete"
+  std::string change;  ///< short human-readable description of what changed
 };
 
 /// Stable database names of the enumerations ("female", "right", "hardware", "running", ...).

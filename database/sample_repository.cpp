@@ -31,8 +31,8 @@ EventType ParseEventType(const std::string& name, const std::string& file) {
 
 void SampleRepository::AppendSample(int64_t session_id, int64_t tick, const Sample& s) {
   if (!insert_sample_) {
-    std::string sql = "INSERT INTO samples (session_id, tick, " + std::string(kSampleColumns) +
-                      ") VALUES (?, ?";
+    std::string sql =
+        "INSERT INTO samples (session_id, tick, " + std::string(kSampleColumns) + ") VALUES (?, ?";
     for (int i = 0; i < kSampleColumnCount; ++i) {
       sql += ", ?";
     }
@@ -77,9 +77,9 @@ void SampleRepository::AppendSample(int64_t session_id, int64_t tick, const Samp
 
 void SampleRepository::AppendEvent(int64_t session_id, const SessionEvent& e) {
   if (!insert_event_) {
-    insert_event_.emplace(db_.Prepare(
-        "INSERT INTO events (session_id, time_s, type, code, value, message) "
-        "VALUES (?, ?, ?, ?, ?, ?)"));
+    insert_event_.emplace(
+        db_.Prepare("INSERT INTO events (session_id, time_s, type, code, value, message) "
+                    "VALUES (?, ?, ?, ?, ?, ?)"));
   }
   Statement& insert = *insert_event_;
   insert.Reset();

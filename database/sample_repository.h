@@ -36,8 +36,8 @@ class SampleRepository {
   std::vector<SessionEvent> ReadEvents(int64_t session_id) const;
 
  private:
-  std::vector<Sample> Read(const char* where_order, int64_t session_id,
-                           std::optional<double> t0, std::optional<double> t1) const;
+  std::vector<Sample> Read(const char* where_order, int64_t session_id, std::optional<double> t0,
+                           std::optional<double> t1) const;
 
   const Database& db_;
   std::optional<Statement> insert_sample_;  // prepared once, reused by the recorder's batches

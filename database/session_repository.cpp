@@ -17,8 +17,7 @@ std::string Describe(const SessionParams& p) {
   } else {
     std::snprintf(length, sizeof length, "%d gait cycles", p.gait_cycles.value_or(0));
   }
-  return "controller " + p.controller + ", " + std::string(SessionModeName(p.mode)) + ", " +
-         length;
+  return "controller " + p.controller + ", " + std::string(SessionModeName(p.mode)) + ", " + length;
 }
 
 bool Exists(const Database& db, const char* table, int64_t id) {
@@ -34,14 +33,13 @@ int64_t SessionRepository::CreatePlanned(const SessionPlan& plan, std::string_vi
   ValidateSessionParams(plan.params);
   Transaction tx(db_);
   if (plan.patient_id && !Exists(db_, "patients", *plan.patient_id)) {
-    throw ValidationError("patient_id",
-                          "session patient_id = " + std::to_string(*plan.patient_id) +
-                              " is not a registered patient");
+    throw ValidationError("patient_id", "session patient_id = " + std::to_string(*plan.patient_id) +
+                                            " is not a registered patient");
   }
   if (plan.protocol_id && !Exists(db_, "protocols", *plan.protocol_id)) {
-    throw ValidationError("protocol_id",
-                          "session protocol_id = " + std::to_string(*plan.protocol_id) +
-                              " is not a stored protocol");
+    throw ValidationError(
+        "protocol_id",
+        "session protocol_id = " + std::to_string(*plan.protocol_id) + " is not a stored protocol");
   }
   db_.Prepare(
          "INSERT INTO sessions (patient_id, protocol_id, status, planned_at, notes) "
@@ -97,8 +95,7 @@ void SessionRepository::MarkAborted(int64_t id, std::string_view who, std::strin
   Finish(id, SessionStatus::kAborted, who, reason);
 }
 
-void SessionRepository::MarkInterrupted(int64_t id, std::string_view who,
-                                        std::string_view reason) {
+void SessionRepository::MarkInterrupted(int64_t id, std::string_view who, std::string_view reason) {
   Finish(id, SessionStatus::kInterrupted, who, reason);
 }
 
@@ -218,8 +215,6 @@ std::vector<SessionRecord> SessionRepository::ListByPatient(int64_t patient_id) 
   return Query("WHERE s.patient_id = ?", patient_id);
 }
 
-std::vector<SessionRecord> SessionRepository::ListAll() const {
-  return Query("", std::nullopt);
-}
+std::vector<SessionRecord> SessionRepository::ListAll() const { return Query("", std::nullopt); }
 
 }  // namespace exo

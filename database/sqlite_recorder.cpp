@@ -13,17 +13,15 @@ constexpr std::chrono::milliseconds kMaxCommitInterval{250};
 
 const RecorderOptions& CheckOptions(const RecorderOptions& options) {
   if (options.sample_capacity < 1 || options.event_capacity < 1) {
-    throw ValidationError("sample_capacity", "recorder queue capacities must be at least 1 (" +
-                                                 std::to_string(options.sample_capacity) +
-                                                 " samples, " +
-                                                 std::to_string(options.event_capacity) +
-                                                 " events given)");
+    throw ValidationError("sample_capacity",
+                          "recorder queue capacities must be at least 1 (" +
+                              std::to_string(options.sample_capacity) + " samples, " +
+                              std::to_string(options.event_capacity) + " events given)");
   }
   if (options.commit_interval.count() <= 0 || options.commit_interval > kMaxCommitInterval) {
-    throw ValidationError("commit_interval",
-                          "recorder commit_interval = " +
-                              std::to_string(options.commit_interval.count()) +
-                              " ms is outside (0, 250] ms");
+    throw ValidationError("commit_interval", "recorder commit_interval = " +
+                                                 std::to_string(options.commit_interval.count()) +
+                                                 " ms is outside (0, 250] ms");
   }
   return options;
 }
@@ -53,8 +51,8 @@ SqliteRecorder::~SqliteRecorder() {
     Finish(SessionStatus::kAborted, "recorder closed without Finish");
   } catch (const std::exception& e) {
     // a destructor cannot throw; the session stays 'running' and is found interrupted later
-    std::fprintf(stderr, "SqliteRecorder: session %lld: %s\n",
-                 static_cast<long long>(session_id_), e.what());
+    std::fprintf(stderr, "SqliteRecorder: session %lld: %s\n", static_cast<long long>(session_id_),
+                 e.what());
   }
   if (writer_.joinable()) {
     {

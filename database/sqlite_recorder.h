@@ -31,16 +31,16 @@ struct RecorderOptions {
   /// Longest time between commits, (0, 250] ms: a killed process loses at most this much (plus
   /// the transaction in flight). The writer also commits early when a queue is half full.
   std::chrono::milliseconds commit_interval{100};
-  DatabaseOptions database;           ///< for the recorder's own connection
+  DatabaseOptions database;  ///< for the recorder's own connection
 };
 
 /// What a recorder stored and what it could not.
 struct RecorderStats {
   int64_t samples_written = 0;
-  int64_t events_written = 0;  ///< including the recorder's own overflow events
+  int64_t events_written = 0;   ///< including the recorder's own overflow events
   int64_t dropped_samples = 0;  ///< queue full, or a write that failed for good
   int64_t dropped_events = 0;
-  std::string last_error;       ///< last write error of the writer thread, "" if none
+  std::string last_error;  ///< last write error of the writer thread, "" if none
 };
 
 /// SampleSink that records one session into an SQLite file. The control thread pushes samples

@@ -40,8 +40,8 @@ std::string DatabaseErrorText(std::string_view file, std::string_view operation,
 
 Statement::Statement(sqlite3* db, std::string_view sql, std::string file)
     : db_(db), sql_(sql), file_(std::move(file)) {
-  const int rc = sqlite3_prepare_v2(db_, sql_.c_str(), static_cast<int>(sql_.size()), &stmt_,
-                                    nullptr);
+  const int rc =
+      sqlite3_prepare_v2(db_, sql_.c_str(), static_cast<int>(sql_.size()), &stmt_, nullptr);
   if (rc != SQLITE_OK) {
     Fail("prepare", rc);
   }
@@ -102,8 +102,8 @@ void Statement::BindDouble(int index, double value) {
 }
 
 void Statement::BindText(int index, std::string_view value) {
-  const int rc = sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT,
-                                     SQLITE_UTF8);
+  const int rc =
+      sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT, SQLITE_UTF8);
   if (rc != SQLITE_OK) {
     Fail("bind", rc);
   }

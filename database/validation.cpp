@@ -20,8 +20,8 @@ std::string Number(double value) {
 }
 
 // "patient height_m = 3.1 is outside [0.5, 2.5] m"
-void CheckRange(const char* record, const std::string& field, double value, double lo,
-                double hi, const char* unit) {
+void CheckRange(const char* record, const std::string& field, double value, double lo, double hi,
+                const char* unit) {
   if (!(value >= lo && value <= hi)) {  // also refuses NaN
     std::string message = std::string(record) + " " + field + " = " + Number(value) +
                           " is outside [" + Number(lo) + ", " + Number(hi) + "]";
@@ -140,8 +140,7 @@ void CheckEvent(const ProtocolEventRow& e, std::size_t i) {
     CheckEventRange(i, "magnitude_max_n", *e.magnitude_max_n, e.magnitude_n,
                     limits::kMaxPerturbationN, "N");
   }
-  const double norm = std::sqrt(e.direction[0] * e.direction[0] +
-                                e.direction[1] * e.direction[1] +
+  const double norm = std::sqrt(e.direction[0] * e.direction[0] + e.direction[1] * e.direction[1] +
                                 e.direction[2] * e.direction[2]);
   if (!(std::abs(norm - 1) <= limits::kUnitTolerance)) {
     EventError(i, "direction",
@@ -150,9 +149,9 @@ void CheckEvent(const ProtocolEventRow& e, std::size_t i) {
                    ", expected a unit vector");
   }
   if (!(std::isfinite(e.duration_s) && e.duration_s != 0)) {
-    EventError(i, "duration_s",
-               "= " + Number(e.duration_s) +
-                   " is invalid: expected > 0 s, or < 0 for until released");
+    EventError(
+        i, "duration_s",
+        "= " + Number(e.duration_s) + " is invalid: expected > 0 s, or < 0 for until released");
   }
 }
 
@@ -171,14 +170,12 @@ void ValidatePatient(const Patient& p) {
                                       std::to_string(limits::kMaxCodeLength) + " characters");
   }
   if (p.code.size() > limits::kMaxCodeLength) {
-    throw ValidationError("code", "patient code '" + p.code + "' has " +
-                                      std::to_string(p.code.size()) +
-                                      " characters; expected at most " +
-                                      std::to_string(limits::kMaxCodeLength));
+    throw ValidationError(
+        "code", "patient code '" + p.code + "' has " + std::to_string(p.code.size()) +
+                    " characters; expected at most " + std::to_string(limits::kMaxCodeLength));
   }
   if (HasSurroundingBlanks(p.code)) {
-    throw ValidationError("code", "patient code '" + p.code +
-                                      "' starts or ends with a blank");
+    throw ValidationError("code", "patient code '" + p.code + "' starts or ends with a blank");
   }
   const int year = CurrentUtcYear();
   if (p.birth_year < limits::kMinBirthYear || p.birth_year > year) {
@@ -188,8 +185,7 @@ void ValidatePatient(const Patient& p) {
                                             std::to_string(year) + "]");
   }
   CheckRange("patient", "height_m", p.height_m, limits::kMinHeightM, limits::kMaxHeightM, "m");
-  CheckRange("patient", "weight_kg", p.weight_kg, limits::kMinWeightKg, limits::kMaxWeightKg,
-             "kg");
+  CheckRange("patient", "weight_kg", p.weight_kg, limits::kMinWeightKg, limits::kMaxWeightKg, "kg");
   if (p.thigh_length_m) {
     CheckRange("patient", "thigh_length_m", *p.thigh_length_m, limits::kMinSegmentLengthM,
                limits::kMaxSegmentLengthM, "m");
@@ -205,11 +201,12 @@ void ValidateProtocol(const ProtocolRecord& protocol) {
     throw ValidationError("name", "protocol name is empty");
   }
   if (HasSurroundingBlanks(protocol.name)) {
-    throw ValidationError("name", "protocol name '" + protocol.name +
-                                      "' starts or ends with a blank");
+    throw ValidationError("name",
+                          "protocol name '" + protocol.name + "' starts or ends with a blank");
   }
   if (IsBlank(protocol.json)) {
-    throw ValidationError("json", "protocol '" + protocol.name + "': json is empty, expected the protocol file's text");
+    throw ValidationError("json", "protocol '" + protocol.name +
+                                      "': json is empty, expected the protocol file's text");
   }
   for (std::size_t i = 0; i < protocol.events.size(); ++i) {
     CheckEvent(protocol.events[i], i);
@@ -233,8 +230,8 @@ void ValidateSessionParams(const SessionParams& s) {
   if (s.gait_cycles) {
     CheckRange("session", "gait_cycles", *s.gait_cycles, 1, limits::kMaxGaitCycles, "");
   }
-  CheckRange("session", "walking_speed_mps", s.walking_speed_mps, 0,
-             limits::kMaxWalkingSpeedMps, "m/s");
+  CheckRange("session", "walking_speed_mps", s.walking_speed_mps, 0, limits::kMaxWalkingSpeedMps,
+             "m/s");
   CheckRange("session", "body_weight_support_pct", s.body_weight_support_pct, 0,
              limits::kMaxBodyWeightSupportPct, "%");
   CheckRange("session", "friction", s.friction, limits::kMinFriction, limits::kMaxFriction, "");
@@ -245,17 +242,17 @@ void ValidateSessionParams(const SessionParams& s) {
              "N");
   const double f_max = s.f_max_hip_n < s.f_max_knee_n ? s.f_max_hip_n : s.f_max_knee_n;
   if (!(s.f_min_n < f_max)) {
-    throw ValidationError("f_min_n", "session f_min_n = " + Number(s.f_min_n) +
-                                         " N must be below both f_max (hip " +
-                                         Number(s.f_max_hip_n) + " N, knee " +
-                                         Number(s.f_max_knee_n) + " N)");
+    throw ValidationError(
+        "f_min_n", "session f_min_n = " + Number(s.f_min_n) + " N must be below both f_max (hip " +
+                       Number(s.f_max_hip_n) + " N, knee " + Number(s.f_max_knee_n) + " N)");
   }
 }
 
 void ValidateActor(std::string_view who) {
   if (IsBlank(who)) {
-    throw ValidationError("who", "the user making the change (who) is empty; the audit log "
-                                 "needs a name");
+    throw ValidationError("who",
+                          "the user making the change (who) is empty; the audit log "
+                          "needs a name");
   }
 }
 

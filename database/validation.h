@@ -16,16 +16,16 @@ inline constexpr int kMinBirthYear = 1900;  ///< up to the current UTC year
 inline constexpr double kMinHeightM = 0.5, kMaxHeightM = 2.5;
 inline constexpr double kMinWeightKg = 20, kMaxWeightKg = 300;
 inline constexpr double kMinSegmentLengthM = 0.15, kMaxSegmentLengthM = 0.8;  ///< thigh, shank
-inline constexpr double kMaxPerturbationN = 1000;   ///< magnitude in (0, max]
-inline constexpr double kMaxTriggerTimeS = 86400;   ///< time trigger in [0, max]
+inline constexpr double kMaxPerturbationN = 1000;                      ///< magnitude in (0, max]
+inline constexpr double kMaxTriggerTimeS = 86400;                      ///< time trigger in [0, max]
 inline constexpr double kMaxJointTriggerRad = 3.14159265358979323846;  ///< |angle| <= pi
-inline constexpr double kUnitTolerance = 1e-6;      ///< | |direction| - 1 | <= tolerance
-inline constexpr double kMaxDurationS = 4 * 3600.0;  ///< session duration in (0, max]
-inline constexpr int kMaxGaitCycles = 10000;        ///< gait cycles in [1, max]
-inline constexpr double kMaxWalkingSpeedMps = 2.0;  ///< [0, max]
+inline constexpr double kUnitTolerance = 1e-6;           ///< | |direction| - 1 | <= tolerance
+inline constexpr double kMaxDurationS = 4 * 3600.0;      ///< session duration in (0, max]
+inline constexpr int kMaxGaitCycles = 10000;             ///< gait cycles in [1, max]
+inline constexpr double kMaxWalkingSpeedMps = 2.0;       ///< [0, max]
 inline constexpr double kMaxBodyWeightSupportPct = 100;  ///< [0, max]
 inline constexpr double kMinFriction = 0.05, kMaxFriction = 3.0;
-inline constexpr double kMaxForceLimitN = 1000;     ///< f_max, f_min, threshold in [0, max]
+inline constexpr double kMaxForceLimitN = 1000;  ///< f_max, f_min, threshold in [0, max]
 }  // namespace limits
 
 /// The current year in UTC (the upper bound of birth_year).

@@ -2,14 +2,14 @@
 // (who, when in ISO-8601 UTC, table, row id, what changed), and the table refuses UPDATE and
 // DELETE.
 
+#include "database/audit_log.h"
+
 #include <QDateTime>
 #include <QRegularExpression>
 #include <QTemporaryDir>
 #include <QtTest>
-
 #include <string>
 
-#include "database/audit_log.h"
 #include "database/database.h"
 #include "database/patient_repository.h"
 #include "database/protocol_repository.h"
@@ -52,7 +52,8 @@ class AuditLogTest : public QObject {
     const std::string stamp = UtcTimestamp();
     QRegularExpression iso("^\\d{4}-\\d{2}-\\d{2}T\\d{2}:\\d{2}:\\d{2}\\.\\d{3}Z$");
     QVERIFY2(iso.match(QString::fromStdString(stamp)).hasMatch(), stamp.c_str());
-    const QDateTime parsed = QDateTime::fromString(QString::fromStdString(stamp), Qt::ISODateWithMs);
+    const QDateTime parsed =
+        QDateTime::fromString(QString::fromStdString(stamp), Qt::ISODateWithMs);
     QVERIFY(parsed.isValid());
     QVERIFY(std::abs(parsed.msecsTo(QDateTime::currentDateTimeUtc())) < 5000);
   }
@@ -79,8 +80,8 @@ class AuditLogTest : public QObject {
     for (const AuditEntry& row : rows) {
       QCOMPARE(row.table_name, std::string("patients"));
       QCOMPARE(row.row_id, id);
-      const QDateTime at = QDateTime::fromString(QString::fromStdString(row.at_utc),
-                                                 Qt::ISODateWithMs);
+      const QDateTime at =
+          QDateTime::fromString(QString::fromStdString(row.at_utc), Qt::ISODateWithMs);
       QVERIFY2(at.isValid() && at.timeSpec() == Qt::UTC, row.at_utc.c_str());
     }
     QVERIFY(rows[0].at_utc <= rows[1].at_utc && rows[1].at_utc <= rows[2].at_utc);
@@ -116,12 +117,13 @@ class AuditLogTest : public QObject {
     QCOMPARE(s[1].change, std::string("status planned -> running"));
     QCOMPARE(s[2].change, std::string("status running -> aborted: patient tired"));
 
-    protocols.Remove(protocols.Add([] {
-                       ProtocolRecord other = MakeProtocol();
-                       other.name = "unused";
-                       return other;
-                     }(),
-                                   "alice"),
+    protocols.Remove(protocols.Add(
+                         [] {
+                           ProtocolRecord other = MakeProtocol();
+                           other.name = "unused";
+                           return other;
+                         }(),
+                         "alice"),
                      "alice");
     QCOMPARE(AuditLog(*db_).List("protocols").size(), std::size_t{4});
     QCOMPARE(AuditLog(*db_).List().size(), std::size_t{7});
@@ -131,9 +133,9 @@ class AuditLogTest : public QObject {
     PatientRepository(*db_).Add(MakePatient(), "alice");
     const std::vector<AuditEntry> before = AuditLog(*db_).List();
     QCOMPARE(before.size(), std::size_t{1});
-    for (const char* sql : {"UPDATE audit_log SET who = 'mallory'",
-                            "UPDATE audit_log SET change = '' WHERE id = 1",
-                            "DELETE FROM audit_log", "DELETE FROM audit_log WHERE id = 1"}) {
+    for (const char* sql :
+         {"UPDATE audit_log SET who = 'mallory'", "UPDATE audit_log SET change = '' WHERE id = 1",
+          "DELETE FROM audit_log", "DELETE FROM audit_log WHERE id = 1"}) {
       try {
         db_->Exec(sql);
         QFAIL(sql);

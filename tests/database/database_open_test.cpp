@@ -6,7 +6,6 @@
 #include <QFile>
 #include <QTemporaryDir>
 #include <QtTest>
-
 #include <string>
 
 #include "database/database.h"
@@ -26,7 +25,9 @@ struct RawDb {
   sqlite3* db = nullptr;
   explicit RawDb(const std::string& path) { sqlite3_open(path.c_str(), &db); }
   ~RawDb() { sqlite3_close(db); }
-  int Exec(const std::string& sql) { return sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr); }
+  int Exec(const std::string& sql) {
+    return sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr);
+  }
 };
 
 QByteArray ReadAll(const std::string& path) {
@@ -54,13 +55,15 @@ class DatabaseOpenTest : public QObject {
     QCOMPARE(QueryInt(db, "PRAGMA foreign_keys"), int64_t{1});
     for (const char* table : {"patients", "protocols", "perturbation_events", "session_params",
                               "sessions", "samples", "events", "metrics", "audit_log"}) {
-      Statement q = db.Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = ?");
+      Statement q =
+          db.Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = ?");
       q.BindAll(table);
       QVERIFY(q.Step());
       QVERIFY2(q.Int64(0) == 1, table);
     }
-    QCOMPARE(QueryInt(db, "SELECT count(*) FROM sqlite_schema WHERE type = 'index' AND "
-                          "name = 'samples_session_time'"),
+    QCOMPARE(QueryInt(db,
+                      "SELECT count(*) FROM sqlite_schema WHERE type = 'index' AND "
+                      "name = 'samples_session_time'"),
              int64_t{1});
     QVERIFY(db.interrupted_at_open().empty());
   }
@@ -207,12 +210,14 @@ class DatabaseOpenTest : public QObject {
     Database db(DbPath(dir));
     {
       Transaction tx(db);
-      db.Exec("INSERT INTO protocols (name, json, event_count, created_at, updated_at) "
-              "VALUES ('a', '{}', 0, 'x', 'x')");
+      db.Exec(
+          "INSERT INTO protocols (name, json, event_count, created_at, updated_at) "
+          "VALUES ('a', '{}', 0, 'x', 'x')");
       {
         Transaction inner(db);  // a savepoint
-        db.Exec("INSERT INTO protocols (name, json, event_count, created_at, updated_at) "
-                "VALUES ('b', '{}', 0, 'x', 'x')");
+        db.Exec(
+            "INSERT INTO protocols (name, json, event_count, created_at, updated_at) "
+            "VALUES ('b', '{}', 0, 'x', 'x')");
       }
       QCOMPARE(QueryInt(db, "SELECT count(*) FROM protocols"), int64_t{1});
     }
@@ -220,8 +225,9 @@ class DatabaseOpenTest : public QObject {
     QVERIFY(db.InAutocommit());
     {
       Transaction tx(db);
-      db.Exec("INSERT INTO protocols (name, json, event_count, created_at, updated_at) "
-              "VALUES ('c', '{}', 0, 'x', 'x')");
+      db.Exec(
+          "INSERT INTO protocols (name, json, event_count, created_at, updated_at) "
+          "VALUES ('c', '{}', 0, 'x', 'x')");
       tx.Commit();
     }
     QCOMPARE(QueryInt(db, "SELECT count(*) FROM protocols"), int64_t{1});

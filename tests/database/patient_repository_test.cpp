@@ -1,15 +1,15 @@
 // Patients: round trip of every field, edits with their audit text, removal rules, and the
 // validation of each field at its boundaries (data-driven).
 
+#include "database/patient_repository.h"
+
 #include <QTemporaryDir>
 #include <QtTest>
-
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "database/database.h"
-#include "database/patient_repository.h"
 #include "database/session_repository.h"
 #include "database/validation.h"
 #include "tests/database/test_support.h"
@@ -22,8 +22,8 @@ using exo::test::QueryInt;
 namespace {
 
 bool SamePatient(const Patient& a, const Patient& b) {
-  return a.code == b.code && a.name == b.name && a.birth_year == b.birth_year &&
-         a.sex == b.sex && a.height_m == b.height_m && a.weight_kg == b.weight_kg &&
+  return a.code == b.code && a.name == b.name && a.birth_year == b.birth_year && a.sex == b.sex &&
+         a.height_m == b.height_m && a.weight_kg == b.weight_kg &&
          a.thigh_length_m == b.thigh_length_m && a.shank_length_m == b.shank_length_m &&
          a.diagnosis == b.diagnosis && a.affected_side == b.affected_side && a.notes == b.notes;
 }
@@ -164,11 +164,11 @@ class PatientRepositoryTest : public QObject {
     QTest::newRow("weight max") << "weight_kg" << 300.0 << true << "";
     QTest::newRow("weight above") << "weight_kg" << 300.5 << false << "[20, 300] kg";
     QTest::newRow("birth year min") << "birth_year" << 1900.0 << true << "";
-    QTest::newRow("birth year below") << "birth_year" << 1899.0 << false
-                                      << "patient birth_year = 1899 is outside [1900, ";
+    QTest::newRow("birth year below")
+        << "birth_year" << 1899.0 << false << "patient birth_year = 1899 is outside [1900, ";
     QTest::newRow("birth year now") << "birth_year" << double(year) << true << "";
-    QTest::newRow("birth year future") << "birth_year" << double(year + 1) << false
-                                       << QString("birth_year = %1").arg(year + 1);
+    QTest::newRow("birth year future")
+        << "birth_year" << double(year + 1) << false << QString("birth_year = %1").arg(year + 1);
     QTest::newRow("thigh min") << "thigh_length_m" << 0.15 << true << "";
     QTest::newRow("thigh below") << "thigh_length_m" << 0.149 << false
                                  << "patient thigh_length_m = 0.149 is outside [0.15, 0.8] m";
@@ -201,7 +201,10 @@ class PatientRepositoryTest : public QObject {
       p.shank_length_m = value;
     } else if (field == "code") {
       // value selects the case: 0 empty, 1 blank, 2 padded, else a code of that length
-      p.code = value == 0 ? "" : value == 1 ? "   " : value == 2 ? " P1" : std::string(int(value), 'X');
+      p.code = value == 0   ? ""
+               : value == 1 ? "   "
+               : value == 2 ? " P1"
+                            : std::string(int(value), 'X');
     }
     PatientRepository patients(*db_);
     if (valid) {

@@ -2,13 +2,13 @@
 // at the boundaries (data-driven), and the rule that a protocol used by a started session is
 // frozen.
 
+#include "database/protocol_repository.h"
+
 #include <QTemporaryDir>
 #include <QtTest>
-
 #include <string>
 
 #include "database/database.h"
-#include "database/protocol_repository.h"
 #include "database/session_repository.h"
 #include "tests/database/test_support.h"
 
@@ -175,31 +175,76 @@ class ProtocolRepositoryTest : public QObject {
     ProtocolRecord p = MakeProtocol();
     ProtocolEventRow& e = p.events[0];  // the time-triggered one
     switch (mutation) {
-      case 1: e.trigger_kind = "gait"; break;
-      case 2: e.trigger_kind = "phase"; e.trigger_value = 1.0; e.trigger_value_max.reset(); break;
-      case 3: e.trigger_kind = "phase"; e.trigger_value = 0.999; e.trigger_value_max.reset(); break;
-      case 4: e.trigger_value = -0.1; break;
-      case 5: e.trigger_value_max = 1.0; break;
+      case 1:
+        e.trigger_kind = "gait";
+        break;
+      case 2:
+        e.trigger_kind = "phase";
+        e.trigger_value = 1.0;
+        e.trigger_value_max.reset();
+        break;
+      case 3:
+        e.trigger_kind = "phase";
+        e.trigger_value = 0.999;
+        e.trigger_value_max.reset();
+        break;
+      case 4:
+        e.trigger_value = -0.1;
+        break;
+      case 5:
+        e.trigger_value_max = 1.0;
+        break;
       case 6:
-        e.trigger_kind = "joint_angle"; e.trigger_value_max.reset(); e.trigger_joint = "tail";
+        e.trigger_kind = "joint_angle";
+        e.trigger_value_max.reset();
+        e.trigger_joint = "tail";
         break;
       case 7:
-        e.trigger_kind = "joint_angle"; e.trigger_value_max.reset(); e.trigger_value = -0.2;
+        e.trigger_kind = "joint_angle";
+        e.trigger_value_max.reset();
+        e.trigger_value = -0.2;
         e.trigger_joint = "left_knee_y";
         break;
-      case 8: e.trigger_joint = "right_hip"; break;
-      case 9: e.segment = "left_arm"; break;
-      case 10: e.segment = "right_thigh|"; break;
-      case 11: e.magnitude_n = 0; break;
-      case 12: e.magnitude_n = 1000; e.magnitude_max_n.reset(); break;
-      case 13: e.magnitude_n = 1000.5; e.magnitude_max_n.reset(); break;
-      case 14: e.magnitude_max_n = 20; break;
-      case 15: e.direction = {0, 0, -0.9}; break;
-      case 16: e.duration_s = 0; break;
-      case 17: e.duration_s = -1; break;
-      case 18: e.kind = "kick"; break;
-      case 19: p.json = "  "; break;
-      default: break;
+      case 8:
+        e.trigger_joint = "right_hip";
+        break;
+      case 9:
+        e.segment = "left_arm";
+        break;
+      case 10:
+        e.segment = "right_thigh|";
+        break;
+      case 11:
+        e.magnitude_n = 0;
+        break;
+      case 12:
+        e.magnitude_n = 1000;
+        e.magnitude_max_n.reset();
+        break;
+      case 13:
+        e.magnitude_n = 1000.5;
+        e.magnitude_max_n.reset();
+        break;
+      case 14:
+        e.magnitude_max_n = 20;
+        break;
+      case 15:
+        e.direction = {0, 0, -0.9};
+        break;
+      case 16:
+        e.duration_s = 0;
+        break;
+      case 17:
+        e.duration_s = -1;
+        break;
+      case 18:
+        e.kind = "kick";
+        break;
+      case 19:
+        p.json = "  ";
+        break;
+      default:
+        break;
     }
     ProtocolRepository protocols(*db_);
     if (valid) {

@@ -26,8 +26,7 @@ int main(int argc, char** argv) {
     auto next = std::chrono::steady_clock::now();
     for (int tick = 0;; ++tick) {
       exo::Sample s;
-      s.time_s = std::chrono::duration<double>(
-                     std::chrono::system_clock::now().time_since_epoch())
+      s.time_s = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
                      .count();
       s.phase = (tick % 100) / 100.0;
       s.force_n = tick;

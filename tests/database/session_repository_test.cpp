@@ -1,9 +1,10 @@
 // Sessions: planning with a parameter snapshot, the status lifecycle, listing, metrics, the
 // sample/event round trip (NaN included), and the recovery of sessions whose recorder died.
 
+#include "database/session_repository.h"
+
 #include <QTemporaryDir>
 #include <QtTest>
-
 #include <cmath>
 #include <limits>
 #include <string>
@@ -13,7 +14,6 @@
 #include "database/metric_repository.h"
 #include "database/patient_repository.h"
 #include "database/sample_repository.h"
-#include "database/session_repository.h"
 #include "tests/database/test_support.h"
 
 using namespace exo;
@@ -93,19 +93,45 @@ class SessionRepositoryTest : public QObject {
     plan.params = MakeParams();
     SessionParams& p = plan.params;
     switch (mutation) {
-      case 1: p.controller = " "; break;
-      case 2: p.duration_s = 60; break;
-      case 3: p.gait_cycles.reset(); break;
-      case 4: p.gait_cycles.reset(); p.duration_s = 0; break;
-      case 5: p.gait_cycles = 0; break;
-      case 6: p.walking_speed_mps = 2.01; break;
-      case 7: p.body_weight_support_pct = 100.5; break;
-      case 8: p.friction = 0; break;
-      case 9: p.f_min_n = 70; break;
-      case 10: p.safety_threshold_n = -1; break;
-      case 11: plan.patient_id = 999; break;
-      case 12: plan.protocol_id = 999; break;
-      default: break;
+      case 1:
+        p.controller = " ";
+        break;
+      case 2:
+        p.duration_s = 60;
+        break;
+      case 3:
+        p.gait_cycles.reset();
+        break;
+      case 4:
+        p.gait_cycles.reset();
+        p.duration_s = 0;
+        break;
+      case 5:
+        p.gait_cycles = 0;
+        break;
+      case 6:
+        p.walking_speed_mps = 2.01;
+        break;
+      case 7:
+        p.body_weight_support_pct = 100.5;
+        break;
+      case 8:
+        p.friction = 0;
+        break;
+      case 9:
+        p.f_min_n = 70;
+        break;
+      case 10:
+        p.safety_threshold_n = -1;
+        break;
+      case 11:
+        plan.patient_id = 999;
+        break;
+      case 12:
+        plan.protocol_id = 999;
+        break;
+      default:
+        break;
     }
     try {
       SessionRepository(*db_).CreatePlanned(plan, "alice");

@@ -2,9 +2,10 @@
 // intact, commits happen at least every commit interval, a stalled writer makes the bounded
 // queue overflow and the overflow is counted and reported, and the session ends marked.
 
+#include "database/sqlite_recorder.h"
+
 #include <QTemporaryDir>
 #include <QtTest>
-
 #include <chrono>
 #include <string>
 #include <thread>
@@ -12,7 +13,6 @@
 #include "database/database.h"
 #include "database/sample_repository.h"
 #include "database/session_repository.h"
-#include "database/sqlite_recorder.h"
 #include "tests/database/test_support.h"
 
 using namespace exo;

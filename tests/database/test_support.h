@@ -3,7 +3,6 @@
 
 #include <QString>
 #include <QTemporaryDir>
-
 #include <cmath>
 #include <cstdint>
 #include <string>

@@ -1,5 +1,135 @@
+// exobalance-cli evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S]
+//   [--seed N] [--friction F] [--json]
+// Deterministic controller, episodes from seeded random initial phases on flat ground, plus the
+// compliance check of §5.3 (resources/protocols/compliance_check.json: 40 N on the right thigh).
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
+#include "app/cli/json_output.h"
+
 namespace exo::cli {
-int Evaluate(const std::vector<std::string>&) { throw UsageError("evaluate: not built yet"); }
+namespace {
+
+struct Pooled {
+  double samples = 0, falls = 0, distance = 0, speed = 0, cycles = 0, seconds = 0;
+  std::array<double, 5> support{};
+  std::array<double, 4> tracking{};
+  int falls_with_b0 = 0;
+  double b0_samples_upright = 0, samples_upright = 0;
+};
+
+// b = 0 in at least one sample of the last second before the fall (DESIGN.md "b must carry
+// information")
+bool BZeroBeforeFall(const std::vector<Sample>& s) {
+  if (s.empty()) return false;
+  const double t_fall = s.back().time_s;
+  for (auto it = s.rbegin(); it != s.rend() && it->time_s >= t_fall - 1.0; ++it) {
+    if (!it->inside()) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int Evaluate(const std::vector<std::string>& argv) {
+  const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer"},
+                  {"json"});
+  const int episodes = static_cast<int>(args.Integer("episodes", 20, 1, 10000));
+  const uint64_t seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
+  app::SimulatedSessionOptions o;
+  o.controller = args.String("controller", "bdmg");
+  o.model_path = args.Optional("model");
+  o.session.duration_s = args.Number("seconds", 20, 0.1, 3600);
+  o.sim.friction = args.Number("friction", 1.0, 0.05, 3.0);
+  o.keep_samples = true;
+  auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
+
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> phase(0, 1);
+  Pooled p;
+  nlohmann::json per_episode = nlohmann::json::array();
+  try {
+    for (int e = 0; e < episodes; ++e) {
+      o.session.start_phase = std::min(phase(rng), 0.999999);
+      const app::SimulatedSessionResult r = app::RunSimulatedSession(o, gait);
+      const SessionMetrics& m = r.metrics;
+      const double n = static_cast<double>(m.samples);
+      p.samples += n;
+      p.falls += r.fell ? 1 : 0;
+      p.distance += m.distance_m;
+      p.speed += m.mean_speed_mps;
+      p.cycles += r.touchdowns;
+      p.seconds += r.seconds_simulated;
+      for (int k = 0; k < 5; ++k) p.support[k] += m.support_pct[k] * n;
+      for (int k = 0; k < 4; ++k) p.tracking[k] += m.tracking_error_rad[k] * n;
+      if (r.fell) {
+        p.falls_with_b0 += BZeroBeforeFall(r.samples) ? 1 : 0;
+      } else {
+        for (const Sample& s : r.samples) p.b0_samples_upright += s.inside() ? 0 : 1;
+        p.samples_upright += n;
+      }
+      per_episode.push_back({{"start_phase", o.session.start_phase}, {"fell", r.fell},
+                             {"seconds", r.seconds_simulated}, {"distance_m", m.distance_m}});
+    }
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  nlohmann::json j;
+  j["controller"] = o.controller;
+  j["episodes"] = episodes;
+  j["seconds_per_episode"] = o.session.duration_s;
+  j["seed"] = seed;
+  j["fall_rate"] = p.falls / episodes;
+  j["mean_distance_m"] = p.distance / episodes;
+  j["mean_speed_mps"] = p.speed / episodes;
+  j["gait_cycles_mean"] = p.cycles / episodes;
+  j["mean_seconds_upright"] = p.seconds / episodes;
+  std::array<double, 5> support;
+  std::array<double, 4> tracking;
+  for (int k = 0; k < 5; ++k) support[k] = p.samples > 0 ? p.support[k] / p.samples : 0;
+  for (int k = 0; k < 4; ++k) tracking[k] = p.samples > 0 ? p.tracking[k] / p.samples : 0;
+  j["zmp_support_pct"] = SupportJson(support);
+  j["tracking_error_rad"] = PerJointJson(tracking);
+  j["b_information"] = {
+      {"falls", static_cast<int>(p.falls)},
+      {"falls_with_b0_in_last_second_pct", p.falls > 0 ? 100.0 * p.falls_with_b0 / p.falls : 0.0},
+      {"b0_share_upright_pct", p.samples_upright > 0 ? 100.0 * p.b0_samples_upright / p.samples_upright : 0.0}};
+  j["per_episode"] = per_episode;
+
+  // §5.3 compliance check: 40 N at 2 s on the right thigh, from phase 0
+  app::SimulatedSessionOptions c = o;
+  c.session.start_phase = 0;
+  c.session.duration_s = std::min(o.session.duration_s, 6.0);
+  c.protocol = Protocol::Load(std::string(EXO_RESOURCE_DIR) + "/protocols/compliance_check.json");
+  const app::SimulatedSessionResult cr = app::RunSimulatedSession(c, gait);
+  nlohmann::json curve = nlohmann::json::array();
+  double start = -1, below = -1;
+  for (const Sample& s : cr.samples) {
+    if (start < 0 && (s.flags & kSamplePerturbed)) start = s.time_s;
+    if (start >= 0 && s.time_s <= start + 3.0) curve.push_back({s.time_s, s.force_n});
+    if (start >= 0 && below < 0 && s.time_s > start && s.force_n < 10.0) below = s.time_s;
+  }
+  j["compliance"] = {{"initial_force_n", 40.0},
+                     {"leg", "right_thigh"},
+                     {"applied_at_s", start},
+                     {"fell", cr.fell},
+                     {"time_to_below_10n_s", (start >= 0 && below >= 0) ? nlohmann::json(below - start) : nlohmann::json()},
+                     {"force_curve", curve}};
+  if (args.Flag("json")) {
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "controller " << o.controller << ", " << episodes << " episodes of "
+              << o.session.duration_s << " s: fall rate " << j["fall_rate"].get<double>()
+              << ", mean speed " << j["mean_speed_mps"].get<double>() << " m/s, ZMP in 100 % domain "
+              << support[4] << " %, tracking error (rad) rh " << tracking[0] << " lh " << tracking[1]
+              << " rk " << tracking[2] << " lk " << tracking[3] << "; compliance: below 10 N after "
+              << j["compliance"]["time_to_below_10n_s"].dump() << " s\n";
+  }
+  return 0;
+}
+
 }  // namespace exo::cli

@@ -1,5 +1,128 @@
+// exobalance-cli train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init FILE]
+//   [--seed S] [--batch STEPS] [--workers W]
+// One progress line per iteration, a CSV log (train.csv), a checkpoint every 20 iterations
+// (Table 10's saving interval) and on SIGINT/SIGTERM, a reward plot (reward.png).
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <QtGui/QGuiApplication>
+
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
+#include "app/wiring/training_plot.h"
+#include "core/learn/trpo_trainer.h"
+#include "core/sim/exo_environment.h"
+
 namespace exo::cli {
-int Train(const std::vector<std::string>&) { throw UsageError("train: not built yet"); }
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnSignal(int) { g_interrupted.store(true); }
+
+constexpr int kSaveInterval = 20;  // iterations (Table 10)
+
+std::string Fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof(b), f, v);
+  return b;
+}
+
+}  // namespace
+
+int Train(const std::vector<std::string>& argv) {
+  const Args args(argv, {"stage", "resume", "steps", "out", "init", "seed", "batch", "workers"}, {});
+  if (!args.Has("stage")) throw UsageError("--stage N (1-4) is required");
+  const int stage_number = static_cast<int>(args.Integer("stage", 1, 1, 4));
+  const StageConfig stage = Stage(stage_number);
+  const int64_t max_steps = args.Integer("steps", stage.paper_steps, 1, 1LL << 40);
+  const std::string out = args.String("out", "runs/stage" + std::to_string(stage_number));
+  std::filesystem::create_directories(out);
+  // the reward plot draws text with QPainter, which needs a QGuiApplication (offscreen is enough)
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  int qt_argc = 1;
+  char qt_name[] = "exobalance-cli";
+  char* qt_argv[] = {qt_name, nullptr};
+  QGuiApplication gui(qt_argc, qt_argv);
+
+  auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
+  ExoEnvironmentConfig env_config;
+  env_config.stage = stage;
+  const auto factory = [gait, env_config](int) -> std::unique_ptr<Environment> {
+    return std::make_unique<ExoEnvironment>(env_config, gait);
+  };
+
+  std::unique_ptr<TrpoTrainer> trainer;
+  if (auto resume = args.Optional("resume")) {
+    trainer = TrpoTrainer::FromCheckpoint(*resume, factory);
+    std::cout << "resumed " << *resume << " at iteration " << trainer->iteration() << ", "
+              << trainer->total_steps() << " steps\n";
+  } else {
+    TrpoConfig config;
+    config.gamma = stage.gamma;
+    config.seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
+    config.batch_steps = static_cast<int>(args.Integer("batch", 6000, 100, 1000000));
+    config.workers = static_cast<int>(args.Integer("workers", 2, 1, 64));
+    config.max_episode_steps = static_cast<int>(std::lround(env_config.episode_seconds / env_config.sim.control_dt));
+    config.observation_spec_version = kObservationSpecVersion;
+    trainer = std::make_unique<TrpoTrainer>(config, factory);
+    if (auto init = args.Optional("init")) {
+      // a previous stage's checkpoint keeps its value network; a bare policy file resets it
+      if (init->ends_with(".ckpt")) {
+        trainer->InitializeFromCheckpoint(*init, TrpoTrainer::ValueInit::kKeep);
+      } else {
+        trainer->InitializeFrom(PolicyModel::Load(*init, {kObservationSpecVersion, -1, -1}),
+                                TrpoTrainer::ValueInit::kReset);
+      }
+      std::cout << "stage " << stage_number << " starts from " << *init << "\n";
+    }
+  }
+
+  const std::string csv_path = out + "/train.csv";
+  const bool new_csv = !std::filesystem::exists(csv_path) || !args.Has("resume");
+  std::ofstream csv(csv_path, new_csv ? std::ios::trunc : std::ios::app);
+  if (!csv) throw std::runtime_error("cannot write " + csv_path);
+  if (new_csv) {
+    csv << "iteration,total_steps,mean_episode_return,mean_episode_length,episodes_finished,kl,"
+           "entropy,value_loss,step_accepted,steps_per_second,seconds\n";
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const auto save = [&] {
+    trainer->SaveCheckpoint(out + "/checkpoint_latest.ckpt");
+    trainer->ExportPolicyModel(out + "/policy_latest.policy");
+    app::WriteRewardPlot({app::ReadRewardCurve(csv_path, "stage " + std::to_string(stage_number))},
+                         out + "/reward.png", "BDMG training, stage " + std::to_string(stage_number));
+  };
+  std::cout << "stage " << stage_number << ": weights h " << stage.w_h << " f " << stage.w_f << " b "
+            << stage.w_b << " s " << stage.w_s << ", gamma " << stage.gamma << ", friction "
+            << stage.friction << "; until " << max_steps << " steps; out " << out << std::endl;
+  while (trainer->total_steps() < max_steps && !g_interrupted.load()) {
+    const IterationStats s = trainer->Iterate();
+    const double eta = s.steps_per_second > 0 ? (max_steps - s.total_steps) / s.steps_per_second : 0;
+    std::cout << "it " << trainer->iteration() << " steps " << s.total_steps << " return "
+              << Fmt("%.3f", s.mean_episode_return) << " len " << Fmt("%.1f", s.mean_episode_length)
+              << " kl " << Fmt("%.4f", s.kl) << " entropy " << Fmt("%.2f", s.entropy) << " steps/s "
+              << Fmt("%.0f", s.steps_per_second) << " (rollout " << Fmt("%.1f", s.rollout_seconds) << " s of "
+              << Fmt("%.1f", s.seconds) << " s) eta " << Fmt("%.0f", eta / 60) << " min"
+              << std::endl;
+    csv << trainer->iteration() << ',' << s.total_steps << ',' << s.mean_episode_return << ','
+        << s.mean_episode_length << ',' << s.episodes_finished << ',' << s.kl << ',' << s.entropy
+        << ',' << s.value_loss << ',' << s.step_accepted << ',' << s.steps_per_second << ','
+        << s.seconds << '\n';
+    csv.flush();
+    if (trainer->iteration() % kSaveInterval == 0) save();
+  }
+  save();
+  trainer->ExportPolicyModel(out + "/final.policy");
+  std::cout << (g_interrupted.load() ? "interrupted; " : "done; ") << "checkpoint "
+            << out << "/checkpoint_latest.ckpt, policy " << out << "/final.policy" << std::endl;
+  return 0;
+}
+
 }  // namespace exo::cli

@@ -1,4 +1,6 @@
 # The wiring shared by the executables: builds controllers by name, runs simulated sessions.
-add_library(exo_app_wiring STATIC controllers.cpp simulated_session.cpp frame_writer.cpp)
-target_link_libraries(exo_app_wiring PUBLIC exo::session exo::sim exo::control exo::render exo::metrics)
+add_library(exo_app_wiring STATIC controllers.cpp simulated_session.cpp frame_writer.cpp
+  training_plot.cpp)
+target_link_libraries(exo_app_wiring PUBLIC exo::session exo::sim exo::control exo::render exo::metrics
+  exo::learn Qt6::Gui)
 target_compile_definitions(exo_app_wiring PUBLIC EXO_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")

@@ -103,22 +103,27 @@ bool CanOpenMaster::WaitForPhase(MasterPhase phase, std::chrono::milliseconds ti
 }
 
 std::future<SdoResult> CanOpenMaster::ReadSdo(uint8_t node, uint16_t index, uint8_t sub) {
-  return WriteSdo(node, index, sub, {});  // an empty write marks a read below
+  return QueueSdo(node, SetupStep{false, index, sub, {}, SetupTag::kNone});
 }
 
 std::future<SdoResult> CanOpenMaster::WriteSdo(uint8_t node, uint16_t index, uint8_t sub,
                                                std::vector<uint8_t> data) {
+  return QueueSdo(node, SetupStep{true, index, sub, std::move(data), SetupTag::kNone});
+}
+
+std::future<SdoResult> CanOpenMaster::QueueSdo(uint8_t node, SetupStep step) {
   auto promise = std::make_shared<std::promise<SdoResult>>();
   std::future<SdoResult> f = promise->get_future();
   if (node == 0 || node > kMaxNodeId) {
     SdoResult r;
     r.node = node;
+    r.index = step.index;
+    r.subindex = step.subindex;
+    r.write = step.write;
     r.message = "SDO: node id " + std::to_string(node) + " outside 1..127";
     promise->set_value(r);
     return f;
   }
-  const bool write = !data.empty();
-  SetupStep step{write, index, sub, std::move(data), SetupTag::kNone};
   Post([this, node, step = std::move(step), promise](BusTime, CanFrameSink&) {
     Submit(node, SdoJob{step, [promise](const SdoResult& r) { promise->set_value(r); }});
   });

@@ -208,6 +208,7 @@ class CanOpenMaster final : public CanParticipant {
       __attribute__((format(printf, 5, 6)));
   void Post(std::function<void(BusTime, CanFrameSink&)> fn);
   void Submit(uint8_t node, SdoJob job);
+  std::future<SdoResult> QueueSdo(uint8_t node, SetupStep step);
   void ServiceSdo(BusTime now, CanFrameSink& out);
   void StartNextSdo(SdoChannel& ch, BusTime now, CanFrameSink& out);
   void CancelSdo(const std::string& why);

@@ -154,7 +154,7 @@ std::optional<CanFrame> SdoClient::OnResponse(const CanFrame& frame, BusTime now
         return FailAndAbort(sdo::kAbortCommand, "unexpected response");
       }
       if (!mux_ok) return FailAndAbort(sdo::kAbortGeneral, "response for another object");
-      if (result_.data.size() <= sdo::kExpeditedMax) {
+      if (sdo::IsExpedited(result_.data.size())) {
         Finish(true, 0, false, "");
         return std::nullopt;
       }

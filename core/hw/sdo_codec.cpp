@@ -26,7 +26,7 @@ uint8_t Cs(uint8_t command) { return static_cast<uint8_t>(command << 5); }
 CanFrame Initiate(uint32_t cob_id, uint8_t command, uint16_t index, uint8_t sub,
                   const uint8_t* data, std::size_t n) {
   CanFrame f;
-  if (n <= kExpeditedMax && data != nullptr) {
+  if (IsExpedited(n) && data != nullptr) {
     const auto unused = static_cast<uint8_t>(kExpeditedMax - n);
     f = Blank(cob_id, static_cast<uint8_t>(Cs(command) | (unused << 2) | 0x03));
     std::copy_n(data, n, &f.data[4]);
@@ -106,7 +106,7 @@ CanFrame DownloadSegmentResponse(uint8_t node, bool toggle) {
 }
 CanFrame InitiateUploadResponse(uint8_t node, uint16_t index, uint8_t sub, const uint8_t* data,
                                 std::size_t n) {
-  return Initiate(SdoTxCobId(node), 2, index, sub, n <= kExpeditedMax ? data : nullptr, n);
+  return Initiate(SdoTxCobId(node), 2, index, sub, IsExpedited(n) ? data : nullptr, n);
 }
 CanFrame UploadSegmentResponse(uint8_t node, bool toggle, const uint8_t* data, std::size_t n,
                                bool last) {

@@ -31,6 +31,8 @@ enum class ServerCommand : uint8_t {
 /// Largest payload of an expedited transfer and of one segment.
 inline constexpr std::size_t kExpeditedMax = 4;
 inline constexpr std::size_t kSegmentMax = 7;
+/// True if `n` bytes go in one expedited frame (1..4; an empty value needs a segmented one).
+constexpr bool IsExpedited(std::size_t n) { return n >= 1 && n <= kExpeditedMax; }
 
 /// One decoded SDO frame. Which fields are meaningful depends on `command`:
 /// initiate: index, subindex, expedited, size_indicated, size, data (expedited);
@@ -51,7 +53,7 @@ struct SdoMessage {
 
 // ---- client → server (requests) ----
 
-/// Initiate download of `n` bytes to index:sub: expedited if n <= 4 (data in the frame),
+/// Initiate download of `n` bytes to index:sub: expedited if IsExpedited(n) (data in the frame),
 /// otherwise segmented with the size indicated (data follows in DownloadSegment frames).
 CanFrame InitiateDownload(uint8_t node, uint16_t index, uint8_t sub, const uint8_t* data,
                           std::size_t n);
@@ -67,7 +69,7 @@ CanFrame UploadSegment(uint8_t node, bool toggle);
 
 CanFrame InitiateDownloadResponse(uint8_t node, uint16_t index, uint8_t sub);
 CanFrame DownloadSegmentResponse(uint8_t node, bool toggle);
-/// Initiate upload response: expedited if n <= 4 (data in the frame), else size-indicated
+/// Initiate upload response: expedited if IsExpedited(n) (data in the frame), else size-indicated
 /// segmented (`data` unused, n is the size).
 CanFrame InitiateUploadResponse(uint8_t node, uint16_t index, uint8_t sub, const uint8_t* data,
                                 std::size_t n);

@@ -37,15 +37,14 @@ std::optional<CanFrame> SdoServer::OnRequest(const CanFrame& frame, BusTime now)
       if (const uint32_t abort = od_.ReadBytes(index_, sub_, buffer_); abort != 0) {
         return AbortReply(abort);
       }
-      if (buffer_.size() <= sdo::kExpeditedMax && !buffer_.empty()) {
+      if (sdo::IsExpedited(buffer_.size())) {
         phase_ = Phase::kIdle;
         return sdo::InitiateUploadResponse(node_, index_, sub_, buffer_.data(), buffer_.size());
       }
       phase_ = Phase::kUpload;
       toggle_ = false;
       offset_ = 0;
-      CanFrame f = sdo::InitiateUploadResponse(node_, index_, sub_, nullptr, buffer_.size());
-      return f;
+      return sdo::InitiateUploadResponse(node_, index_, sub_, nullptr, buffer_.size());
     }
 
     case sdo::ClientCommand::kUploadSegment: {

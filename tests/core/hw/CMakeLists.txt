@@ -1,0 +1,5 @@
+set(CMAKE_AUTOMOC ON)  # QtTest classes are declared in the .cpp (#include "<name>.moc")
+exo_add_test(sdo_test SOURCES sdo_test.cpp LIBS exo::hw LABELS hw TIMEOUT 30)
+exo_add_test(cia402_test SOURCES cia402_test.cpp LIBS exo::hw LABELS hw TIMEOUT 30)
+exo_add_test(can_protocol_test SOURCES can_protocol_test.cpp LIBS exo::hw LABELS hw TIMEOUT 30)
+exo_add_test(drive_config_test SOURCES drive_config_test.cpp LIBS exo::hw LABELS hw TIMEOUT 30)

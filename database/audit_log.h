@@ -19,6 +19,7 @@ std::string UtcTimestamp();
 /// Reads and appends audit rows. Same thread rules as the Database it uses.
 class AuditLog {
  public:
+  /// Works on `db`, which must outlive this object.
   explicit AuditLog(const Database& db) : db_(db) {}
 
   /// Appends one row stamped with the current time. Call it inside the transaction that makes

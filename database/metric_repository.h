@@ -12,6 +12,7 @@ namespace exo {
 /// Stores and reads a session's metrics. Same thread rules as the Database.
 class MetricRepository {
  public:
+  /// Works on `db`, which must outlive this object.
   explicit MetricRepository(const Database& db) : db_(db) {}
 
   /// Stores `metrics` for the session in one transaction; a metric whose name is already

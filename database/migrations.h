@@ -11,7 +11,7 @@ namespace exo {
 /// One schema step: after it, PRAGMA user_version == version.
 struct Migration {
   int version;  ///< 1, 2, 3, ... without gaps
-  std::string_view description;
+  std::string_view description;  ///< what it adds, for error messages
   std::string_view sql;  ///< executed inside one write transaction
 };
 

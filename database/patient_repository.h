@@ -15,6 +15,7 @@ namespace exo {
 /// written) and writes an audit row in the same transaction. Same thread rules as the Database.
 class PatientRepository {
  public:
+  /// Works on `db`, which must outlive this object.
   explicit PatientRepository(const Database& db) : db_(db) {}
 
   /// Registers `patient` (its id and timestamps are ignored) and returns the new id. Throws

@@ -18,6 +18,7 @@ namespace exo {
 /// Same thread rules as the Database.
 class ProtocolRepository {
  public:
+  /// Works on `db`, which must outlive this object.
   explicit ProtocolRepository(const Database& db) : db_(db) {}
 
   /// Stores `protocol` with its events and returns the new id. Throws ValidationError (invalid
@@ -30,7 +31,9 @@ class ProtocolRepository {
   /// Deletes a protocol no session uses. Throws DatabaseError otherwise.
   void Remove(int64_t id, std::string_view who);
 
+  /// The protocol with `id` and its events, if any.
   std::optional<ProtocolRecord> Find(int64_t id) const;
+  /// The protocol named `name` (case-insensitive), if any.
   std::optional<ProtocolRecord> FindByName(std::string_view name) const;
   /// Throws DatabaseError when there is no protocol `id`.
   ProtocolRecord Get(int64_t id) const;

@@ -16,6 +16,7 @@ namespace exo {
 /// NaN fields are stored as NULL and read back as NaN. Same thread rules as the Database.
 class SampleRepository {
  public:
+  /// Works on `db`, which must outlive this object.
   explicit SampleRepository(const Database& db) : db_(db) {}
 
   /// Appends `sample` as tick `tick` (the control loop's sample number) of session

@@ -18,6 +18,7 @@ namespace exo {
 /// Database.
 class SessionRepository {
  public:
+  /// Works on `db`, which must outlive this object.
   explicit SessionRepository(const Database& db) : db_(db) {}
 
   /// Stores a 'planned' session with a snapshot of its parameters; returns its id. Throws
@@ -42,6 +43,7 @@ class SessionRepository {
   /// Replaces the session's notes. Throws DatabaseError.
   void UpdateNotes(int64_t id, std::string_view notes, std::string_view who);
 
+  /// The session with `id` and its parameters, if any.
   std::optional<SessionRecord> Find(int64_t id) const;
   /// Throws DatabaseError when there is no session `id`.
   SessionRecord Get(int64_t id) const;

@@ -93,6 +93,7 @@ class SqliteRecorder final : public SampleSink {
   /// Any thread: the writer's last error ("" while healthy). The writer retries a failed batch
   /// at the next commit; meanwhile the queue may fill and overflow (counted).
   std::string writer_error() const;
+  /// The recorded session.
   int64_t session_id() const noexcept { return session_id_; }
 
  private:

@@ -71,15 +71,19 @@ class Statement {
   /// Resets the statement for another execution and clears its bindings.
   void Reset() noexcept;
 
-  /// Column values of the current row (0-based).
+  /// INTEGER column of the current row (0-based); NULL reads as 0.
   int64_t Int64(int column) const;
   /// REAL column; NULL reads as NaN (SQLite stores a bound NaN as NULL, so NaN round-trips).
   double Double(int column) const;
   /// TEXT column; NULL reads as "".
   std::string Text(int column) const;
+  /// True when the column is NULL.
   bool IsNull(int column) const;
+  /// The column's value, or std::nullopt when it is NULL.
   std::optional<int64_t> OptionalInt64(int column) const;
+  /// The column's value, or std::nullopt when it is NULL.
   std::optional<double> OptionalDouble(int column) const;
+  /// The column's value, or std::nullopt when it is NULL.
   std::optional<std::string> OptionalText(int column) const;
 
   /// The statement's SQL text, as prepared.

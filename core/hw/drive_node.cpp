@@ -192,6 +192,7 @@ void DriveNode::OnFrame(const CanFrame& frame, BusTime now, CanFrameSink& out) {
     UpdateObjects();
     slave_.SendSyncTpdos(out);
   }
+  Publish();
 }
 
 void DriveNode::Integrate(double dt) {

@@ -10,9 +10,9 @@ namespace exo {
 
 /// One schema step: after it, PRAGMA user_version == version.
 struct Migration {
-  int version;  ///< 1, 2, 3, ... without gaps
+  int version;                   ///< 1, 2, 3, ... without gaps
   std::string_view description;  ///< what it adds, for error messages
-  std::string_view sql;  ///< executed inside one write transaction
+  std::string_view sql;          ///< executed inside one write transaction
 };
 
 /// All migrations, ascending by version.

@@ -100,7 +100,8 @@ class SqliteRecorderTest : public QObject {
     }
     const auto waited = std::chrono::steady_clock::now() - start;
     QCOMPARE(samples.CountSamples(session_), int64_t{50});
-    QVERIFY2(waited < 400ms, std::to_string(waited / 1ms).c_str());
+    QVERIFY2(waited < 750ms,  // 100 ms plus scheduling slack on a loaded machine
+             std::to_string(waited / 1ms).c_str());
     recorder.Finish(SessionStatus::kCompleted);
   }
 

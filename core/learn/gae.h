@@ -2,10 +2,9 @@
 // Generalised advantage estimation (Schulman et al. 2016), with terminated and truncated
 // episode ends told apart.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace exo {
 

@@ -105,8 +105,8 @@ RolloutBatch ConcatenateRollouts(const std::vector<RolloutBatch>& parts) {
   out.observations.resize(parts[0].observations.rows(), steps);
   out.actions.resize(parts[0].actions.rows(), steps);
   out.bootstrap_observations.resize(parts[0].observations.rows(), truncated);
-  out.raw_statistics = RunningNormalizer(parts[0].raw_statistics.size(),
-                                         parts[0].raw_statistics.clip());
+  out.raw_statistics =
+      RunningNormalizer(parts[0].raw_statistics.size(), parts[0].raw_statistics.clip());
   Eigen::Index offset = 0;
   Eigen::Index bootstrap_offset = 0;
   for (const RolloutBatch& p : parts) {

@@ -1,10 +1,9 @@
 #pragma once
 // Collecting experience: one worker runs one environment with the current policy.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/learn/gae.h"
 #include "core/nn/gaussian_policy.h"

@@ -9,8 +9,8 @@ namespace {
 template <typename T>
 void Require(bool ok, const char* field, T value, const char* range) {
   if (!ok) {
-    throw std::invalid_argument(std::string("TrpoConfig.") + field + " = " +
-                                std::to_string(value) + ", expected " + range);
+    throw std::invalid_argument(std::string("TrpoConfig.") + field + " = " + std::to_string(value) +
+                                ", expected " + range);
   }
 }
 

@@ -17,29 +17,29 @@ namespace exo {
 /// as Spinning Up's vf_lr = 1e-3); learning rate 2 = 1.5 matches no TRPO quantity (it looks like
 /// the 1.5 KL-penalty/learning-rate multiplier of adaptive-KL PPO/TRPO code) and is not used.
 struct TrpoConfig {
-  int batch_steps = 6000;        ///< environment steps per iteration, all workers (Table 10
-                                 ///< "experience buffer size")
-  double gamma = 0.98;           ///< discount (Table 10: 0.98 stages 1-2, 0.99 stages 3-4)
-  double lambda = 0.97;          ///< GAE λ (Spinning Up; baselines uses 0.98)
-  double max_kl = 0.01;          ///< trust region: mean KL(old || new) in nats (Table 10)
-  int cg_iterations = 10;        ///< conjugate-gradient iterations (baselines)
-  double cg_damping = 0.1;       ///< F + damping·I (baselines)
-  double fvp_fraction = 0.2;     ///< share of the batch the Fisher-vector products use, (0, 1]
-  int line_search_steps = 10;    ///< backtracking steps, each halving the step
-  bool normalize_advantages = true;  ///< advantages scaled to zero mean and unit std
-  int value_epochs = 5;          ///< passes over the batch per iteration for the value fit
+  int batch_steps = 6000;             ///< environment steps per iteration, all workers (Table 10
+                                      ///< "experience buffer size")
+  double gamma = 0.98;                ///< discount (Table 10: 0.98 stages 1-2, 0.99 stages 3-4)
+  double lambda = 0.97;               ///< GAE λ (Spinning Up; baselines uses 0.98)
+  double max_kl = 0.01;               ///< trust region: mean KL(old || new) in nats (Table 10)
+  int cg_iterations = 10;             ///< conjugate-gradient iterations (baselines)
+  double cg_damping = 0.1;            ///< F + damping·I (baselines)
+  double fvp_fraction = 0.2;          ///< share of the batch the Fisher-vector products use, (0, 1]
+  int line_search_steps = 10;         ///< backtracking steps, each halving the step
+  bool normalize_advantages = true;   ///< advantages scaled to zero mean and unit std
+  int value_epochs = 5;               ///< passes over the batch per iteration for the value fit
   double value_learning_rate = 1e-3;  ///< Adam, value network (Table 10 "learning rate 1")
-  int value_minibatch = 256;     ///< samples per Adam step of the value fit
-  int workers = 2;               ///< rollout threads, one environment each
+  int value_minibatch = 256;          ///< samples per Adam step of the value fit
+  int workers = 2;                    ///< rollout threads, one environment each
   /// episode time limit in control steps (a truncation: the value bootstraps); 600 = 20 s at
   /// 30 Hz as in DeepMimic. 0 = only the environment ends episodes.
   int max_episode_steps = 600;
-  uint64_t seed = 1;             ///< every random stream derives from this
+  uint64_t seed = 1;  ///< every random stream derives from this
   /// initial log σ of the Gaussian policy in action units: σ = e^-1 ≈ 0.37. With the residual
   /// action of core/sim (target = reference + scale·a) the initial exploration is 0.37·scale.
   float initial_log_std = -1.0f;
-  std::vector<int> policy_hidden = {512, 512};  ///< Table 1
-  std::vector<int> value_hidden = {256, 256};   ///< Table 1
+  std::vector<int> policy_hidden = {512, 512};       ///< Table 1
+  std::vector<int> value_hidden = {256, 256};        ///< Table 1
   Activation hidden_activation = Activation::kTanh;  ///< Table 1
   float observation_clip = 10.0f;  ///< normalised observations are clipped to ±this
   /// version of the environment's observation layout; written into exported model files

@@ -30,8 +30,10 @@ TrpoTrainer::TrpoTrainer(const TrpoConfig& config, EnvironmentFactory factory)
   for (int w = 0; w < config_.workers; ++w) {
     std::unique_ptr<Environment> env = factory_ ? factory_(w) : nullptr;
     if (!env) {
-      throw std::invalid_argument("TrpoTrainer: the environment factory returned no environment "
-                                  "for worker " + std::to_string(w));
+      throw std::invalid_argument(
+          "TrpoTrainer: the environment factory returned no environment "
+          "for worker " +
+          std::to_string(w));
     }
     const auto obs = static_cast<int>(env->ObservationSize());
     const auto act = static_cast<int>(env->ActionSize());
@@ -39,10 +41,10 @@ TrpoTrainer::TrpoTrainer(const TrpoConfig& config, EnvironmentFactory factory)
       observation_size_ = obs;
       action_size_ = act;
     } else if (obs != observation_size_ || act != action_size_) {
-      throw std::invalid_argument("TrpoTrainer: worker " + std::to_string(w) + "'s environment has " +
-                                  std::to_string(obs) + " observations / " + std::to_string(act) +
-                                  " actions, worker 0's " + std::to_string(observation_size_) +
-                                  " / " + std::to_string(action_size_));
+      throw std::invalid_argument(
+          "TrpoTrainer: worker " + std::to_string(w) + "'s environment has " + std::to_string(obs) +
+          " observations / " + std::to_string(act) + " actions, worker 0's " +
+          std::to_string(observation_size_) + " / " + std::to_string(action_size_));
     }
     environments_.push_back(std::move(env));
   }
@@ -84,8 +86,8 @@ IterationStats TrpoTrainer::Iterate() {
     std::vector<std::thread> threads;
     for (int w = 0; w < workers; ++w) {
       RolloutSettings settings;
-      settings.steps = config_.batch_steps / workers +
-                       (w + 1 == workers ? config_.batch_steps % workers : 0);
+      settings.steps =
+          config_.batch_steps / workers + (w + 1 == workers ? config_.batch_steps % workers : 0);
       settings.max_episode_steps = config_.max_episode_steps;
       settings.seed = DeriveSeed({config_.seed, it, static_cast<uint64_t>(RandomStream::kRollout),
                                   static_cast<uint64_t>(w)});
@@ -180,8 +182,7 @@ void TrpoTrainer::ExportPolicyModel(const std::string& path, bool include_value)
   MakePolicyModel(include_value).Save(path);
 }
 
-void TrpoTrainer::CheckSizes(int observation_size, int action_size,
-                             const std::string& what) const {
+void TrpoTrainer::CheckSizes(int observation_size, int action_size, const std::string& what) const {
   if (observation_size != observation_size_ || action_size != action_size_) {
     throw std::invalid_argument(what + " has " + std::to_string(observation_size) +
                                 " observations / " + std::to_string(action_size) +

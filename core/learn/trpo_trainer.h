@@ -19,8 +19,8 @@ namespace exo {
 
 /// What one Iterate() did.
 struct IterationStats {
-  int iteration = 0;                 ///< 1 for the first iteration of this trainer's run
-  int64_t total_steps = 0;           ///< environment steps so far, this one included
+  int iteration = 0;        ///< 1 for the first iteration of this trainer's run
+  int64_t total_steps = 0;  ///< environment steps so far, this one included
   /// mean undiscounted return / length (steps) of the episodes that finished in this iteration;
   /// NaN when none did
   double mean_episode_return = 0;

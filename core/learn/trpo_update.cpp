@@ -65,9 +65,8 @@ Eigen::VectorXf ConjugateGradient(
 }
 
 PolicyStepResult TrpoPolicyStep(GaussianPolicy& policy, const Eigen::MatrixXf& observations,
-                                const Eigen::MatrixXf& actions,
-                                const Eigen::VectorXd& advantages, const TrpoConfig& config,
-                                uint64_t subsample_seed) {
+                                const Eigen::MatrixXf& actions, const Eigen::VectorXd& advantages,
+                                const TrpoConfig& config, uint64_t subsample_seed) {
   PolicyStepResult result;
   const Eigen::Index n = observations.cols();
   if (n == 0) {

@@ -3,10 +3,9 @@
 // conjugate gradient on Fisher-vector products, backtracking line search under the KL bound)
 // and the value-network regression.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
-
-#include <Eigen/Core>
 
 #include "core/learn/trpo_config.h"
 #include "core/nn/adam.h"
@@ -36,9 +35,8 @@ struct PolicyStepResult {
 /// with `subsample_seed`), full step sqrt(2 max_kl / xᵀ(F + damping I)x)·x, then halving until
 /// KL ≤ max_kl and the surrogate improves. Training thread only.
 PolicyStepResult TrpoPolicyStep(GaussianPolicy& policy, const Eigen::MatrixXf& observations,
-                                const Eigen::MatrixXf& actions,
-                                const Eigen::VectorXd& advantages, const TrpoConfig& config,
-                                uint64_t subsample_seed);
+                                const Eigen::MatrixXf& actions, const Eigen::VectorXd& advantages,
+                                const TrpoConfig& config, uint64_t subsample_seed);
 
 /// Fits `value` to `targets` by minimising the mean squared error with `adam`: `epochs` passes
 /// over the batch in minibatches of `minibatch` columns, order shuffled with `shuffle_seed`.

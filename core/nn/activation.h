@@ -1,10 +1,9 @@
 #pragma once
 // Element-wise activation functions of the MLP layers (Table 1: tanh hidden layers).
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string_view>
-
-#include <Eigen/Core>
 
 namespace exo {
 

@@ -34,8 +34,7 @@ void Adam::Step(Eigen::Ref<Eigen::VectorXf> parameters,
   const auto correction2 = static_cast<float>(1.0 - std::pow(static_cast<double>(b2), t));
   const float step = options_.learning_rate / correction1;
   const float inv_sqrt_c2 = 1.0f / std::sqrt(correction2);
-  parameters.array() -=
-      step * m_.array() / ((v_.array().sqrt() * inv_sqrt_c2) + options_.epsilon);
+  parameters.array() -= step * m_.array() / ((v_.array().sqrt() * inv_sqrt_c2) + options_.epsilon);
 }
 
 void Adam::SetState(int64_t t, const Eigen::VectorXf& m, const Eigen::VectorXf& v) {

@@ -1,9 +1,8 @@
 #pragma once
 // Adam (Kingma & Ba 2015) over a flat parameter vector: the value network's optimiser.
 
-#include <cstdint>
-
 #include <Eigen/Core>
+#include <cstdint>
 
 namespace exo {
 
@@ -32,7 +31,8 @@ class Adam {
 
   /// One update of `parameters` with `gradient` (both size()). Throws std::invalid_argument on a
   /// size mismatch.
-  void Step(Eigen::Ref<Eigen::VectorXf> parameters, const Eigen::Ref<const Eigen::VectorXf>& gradient);
+  void Step(Eigen::Ref<Eigen::VectorXf> parameters,
+            const Eigen::Ref<const Eigen::VectorXf>& gradient);
   /// Restores a saved state (checkpoints). Throws std::invalid_argument on size mismatch or t < 0.
   void SetState(int64_t t, const Eigen::VectorXf& m, const Eigen::VectorXf& v);
 

@@ -1,5 +1,7 @@
 #include "core/nn/binary_io.h"
 
+#include <unistd.h>
+
 #include <array>
 #include <cerrno>
 #include <cstdio>
@@ -11,8 +13,6 @@
 #include <stdexcept>
 #include <thread>
 #include <utility>
-
-#include <unistd.h>
 
 namespace exo {
 namespace {
@@ -161,11 +161,11 @@ void WriteEnvelopedFile(const std::string& path, std::string_view magic, uint32_
   if (f == nullptr) {
     fail(std::string("cannot create temporary file: ") + std::strerror(errno));
   }
-  const bool written = std::fwrite(magic.data(), 1, 8, f) == 8 &&
-                       std::fwrite(header.bytes().data(), 1, header.bytes().size(), f) ==
-                           header.bytes().size() &&
-                       std::fwrite(payload.data(), 1, payload.size(), f) == payload.size() &&
-                       std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+  const bool written =
+      std::fwrite(magic.data(), 1, 8, f) == 8 &&
+      std::fwrite(header.bytes().data(), 1, header.bytes().size(), f) == header.bytes().size() &&
+      std::fwrite(payload.data(), 1, payload.size(), f) == payload.size() && std::fflush(f) == 0 &&
+      ::fsync(::fileno(f)) == 0;
   const int saved_errno = errno;
   if (std::fclose(f) != 0 || !written) {
     fail(std::string("write failed: ") + std::strerror(written ? errno : saved_errno));

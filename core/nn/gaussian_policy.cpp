@@ -34,8 +34,8 @@ GaussianPolicy::GaussianPolicy(Mlp mean, Eigen::VectorXf log_std)
     : mean_(std::move(mean)), log_std_(std::move(log_std)) {
   if (log_std_.size() != mean_.OutputSize()) {
     throw std::invalid_argument("GaussianPolicy: log-std has " + std::to_string(log_std_.size()) +
-                                " entries, the mean network " +
-                                std::to_string(mean_.OutputSize()) + " outputs");
+                                " entries, the mean network " + std::to_string(mean_.OutputSize()) +
+                                " outputs");
   }
 }
 
@@ -73,13 +73,11 @@ double GaussianPolicy::Entropy() const {
 Eigen::VectorXd GaussianPolicy::LogProb(const Eigen::Ref<const Eigen::MatrixXf>& means,
                                         const Eigen::Ref<const Eigen::MatrixXf>& actions) const {
   const Eigen::ArrayXd inv_std = (-log_std_.cast<double>()).array().exp();
-  const double constant =
-      -log_std_.cast<double>().sum() -
-      0.5 * std::log(2.0 * std::numbers::pi) * static_cast<double>(log_std_.size());
+  const double constant = -log_std_.cast<double>().sum() - 0.5 * std::log(2.0 * std::numbers::pi) *
+                                                               static_cast<double>(log_std_.size());
   Eigen::VectorXd out(actions.cols());
   for (Eigen::Index i = 0; i < actions.cols(); ++i) {
-    const Eigen::ArrayXd z =
-        (actions.col(i) - means.col(i)).cast<double>().array() * inv_std;
+    const Eigen::ArrayXd z = (actions.col(i) - means.col(i)).cast<double>().array() * inv_std;
     out[i] = constant - 0.5 * z.square().sum();
   }
   return out;
@@ -90,8 +88,9 @@ Eigen::VectorXf GaussianPolicy::LogProbGradient(const Eigen::Ref<const Eigen::Ma
   const Eigen::MatrixXf& means = mean_.LastOutput();
   if (actions.rows() != means.rows() || actions.cols() != means.cols() ||
       weights.size() != actions.cols()) {
-    throw std::invalid_argument("GaussianPolicy::LogProbGradient: actions/weights do not match "
-                                "the batch of the last ForwardMean");
+    throw std::invalid_argument(
+        "GaussianPolicy::LogProbGradient: actions/weights do not match "
+        "the batch of the last ForwardMean");
   }
   const Eigen::ArrayXf inv_var = (-2.0f * log_std_).array().exp();
   Eigen::MatrixXf d_mean(means.rows(), means.cols());

@@ -2,10 +2,9 @@
 // Diagonal Gaussian policy: mean MLP + state-independent log standard deviation (paper §2.3,
 // Table 1: 512-512 tanh).
 
+#include <Eigen/Core>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/nn/mlp.h"
 
@@ -20,10 +19,10 @@ class GaussianPolicy {
  public:
   /// Network shape and initial values.
   struct Options {
-    std::vector<int> hidden = {512, 512};           ///< hidden widths (Table 1)
+    std::vector<int> hidden = {512, 512};  ///< hidden widths (Table 1)
     Activation hidden_activation = Activation::kTanh;
-    float initial_log_std = -1.0f;                  ///< log σ at start (σ ≈ 0.37 action units)
-    float hidden_gain = 1.0f;                       ///< orthogonal-init gain, hidden layers
+    float initial_log_std = -1.0f;  ///< log σ at start (σ ≈ 0.37 action units)
+    float hidden_gain = 1.0f;       ///< orthogonal-init gain, hidden layers
     /// orthogonal-init gain of the output layer; small so that the untrained mean is ≈ 0
     /// (with residual actions: ≈ the reference, i.e. position control)
     float output_gain = 0.01f;

@@ -1,12 +1,11 @@
 #include "core/nn/mlp.h"
 
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
-
-#include <Eigen/QR>
 
 namespace exo {
 
@@ -24,14 +23,13 @@ std::string_view ActivationName(Activation activation) {
 
 bool IsValidActivation(uint32_t value) { return value <= static_cast<uint32_t>(Activation::kRelu); }
 
-Mlp::Mlp(int input_size, const std::vector<int>& sizes,
-         const std::vector<Activation>& activations)
+Mlp::Mlp(int input_size, const std::vector<int>& sizes, const std::vector<Activation>& activations)
     : input_size_(input_size) {
   if (input_size <= 0 || sizes.empty() || sizes.size() != activations.size()) {
     throw std::invalid_argument("Mlp: need input_size > 0 (got " + std::to_string(input_size) +
-                                ") and as many activations (" +
-                                std::to_string(activations.size()) + ") as layer sizes (" +
-                                std::to_string(sizes.size()) + "), at least one");
+                                ") and as many activations (" + std::to_string(activations.size()) +
+                                ") as layer sizes (" + std::to_string(sizes.size()) +
+                                "), at least one");
   }
   Eigen::Index offset = 0;
   int in = input_size;

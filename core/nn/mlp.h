@@ -2,11 +2,10 @@
 // Multilayer perceptron in float (Eigen): the networks of the policy, the value function and the
 // recognizer (paper Table 1, Tables 4-5).
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/nn/activation.h"
 
@@ -25,11 +24,11 @@ class Mlp {
  public:
   /// Shape of one layer and where its parameters sit in the flat vector.
   struct Layer {
-    int in = 0;                              ///< input width
-    int out = 0;                             ///< output width
+    int in = 0;   ///< input width
+    int out = 0;  ///< output width
     Activation activation = Activation::kLinear;
-    Eigen::Index weight_offset = 0;          ///< index of W(0, 0) in the flat vector
-    Eigen::Index bias_offset = 0;            ///< index of b(0) in the flat vector
+    Eigen::Index weight_offset = 0;  ///< index of W(0, 0) in the flat vector
+    Eigen::Index bias_offset = 0;    ///< index of b(0) in the flat vector
   };
 
   /// Preallocated buffers for ForwardOne; one per calling thread. Made by MakeWorkspace().

@@ -33,8 +33,7 @@ PolicyModel::Workspace PolicyModel::MakeWorkspace() const {
   return Workspace{Eigen::VectorXf::Zero(ObservationSize()), policy_.MakeWorkspace()};
 }
 
-const Eigen::VectorXf& PolicyModel::Act(const float* raw_observation,
-                                        Workspace& workspace) const {
+const Eigen::VectorXf& PolicyModel::Act(const float* raw_observation, Workspace& workspace) const {
   normalizer_.Normalize(raw_observation, workspace.normalized.data());
   return policy_.Act(workspace.normalized, workspace.mlp);
 }

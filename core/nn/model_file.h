@@ -7,11 +7,10 @@
 // action size (u32), policy (layer shapes + activations + parameters, log-std), normalizer
 // (count, mean, M2, clip), has-value flag (u8) [+ value network].
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "core/nn/gaussian_policy.h"
 #include "core/nn/mlp.h"

@@ -67,10 +67,9 @@ void RunningNormalizer::SetState(double count, const Eigen::VectorXd& mean,
                                  const Eigen::VectorXd& m2) {
   if (mean.size() != mean_.size() || m2.size() != mean_.size() || !(count >= 0) ||
       (m2.array() < 0).any() || !mean.allFinite() || !m2.allFinite()) {
-    throw std::invalid_argument("RunningNormalizer::SetState: expected " +
-                                std::to_string(mean_.size()) +
-                                " finite means, M2 >= 0 and count >= 0 (got count " +
-                                std::to_string(count) + ")");
+    throw std::invalid_argument(
+        "RunningNormalizer::SetState: expected " + std::to_string(mean_.size()) +
+        " finite means, M2 >= 0 and count >= 0 (got count " + std::to_string(count) + ")");
   }
   count_ = count;
   mean_ = mean;
@@ -82,8 +81,8 @@ void RunningNormalizer::Normalize(const float* in, float* out) const {
   for (Eigen::Index i = 0; i < mean_.size(); ++i) {
     const double var = have_variance ? m2_[i] / count_ : 1.0;
     const double z = (static_cast<double>(in[i]) - mean_[i]) / std::sqrt(var + kEpsilon);
-    out[i] = static_cast<float>(std::clamp(z, -static_cast<double>(clip_),
-                                           static_cast<double>(clip_)));
+    out[i] =
+        static_cast<float>(std::clamp(z, -static_cast<double>(clip_), static_cast<double>(clip_)));
   }
 }
 

@@ -1,9 +1,9 @@
 #pragma once
-// Running observation statistics and normalisation (what the policy sees is clip((x - mean) / std)).
-
-#include <cstdint>
+// Running observation statistics and normalisation (what the policy sees is clip((x - mean) /
+// std)).
 
 #include <Eigen/Core>
+#include <cstdint>
 
 namespace exo {
 

@@ -59,9 +59,8 @@ Mlp ReadMlp(BinaryReader& in) {
     if (i == 0) {
       input_size = static_cast<int>(layer_in);
     } else if (static_cast<int>(layer_in) != sizes.back()) {
-      in.Fail("shape mismatch: layer " + std::to_string(i) + " takes " +
-              std::to_string(layer_in) + " inputs, the previous layer gives " +
-              std::to_string(sizes.back()));
+      in.Fail("shape mismatch: layer " + std::to_string(i) + " takes " + std::to_string(layer_in) +
+              " inputs, the previous layer gives " + std::to_string(sizes.back()));
     }
     if (!IsValidActivation(activation)) {
       in.Fail("shape mismatch: layer " + std::to_string(i) + " has unknown activation " +

@@ -1,11 +1,10 @@
 // Tests of core/learn/gae.h: hand-computed advantages with terminated and truncated ends.
 
-#include <QtTest>
+#include "core/learn/gae.h"
 
+#include <QtTest>
 #include <cmath>
 #include <vector>
-
-#include "core/learn/gae.h"
 
 namespace exo {
 
@@ -20,11 +19,11 @@ class GaeTest : public QObject {
     // step 3 truncated with V(s') = 10: δ3 = 4 + 9 - 2 = 11, A3 = 11
     //   A2 = (3 + 0.9·2 - 1.5) + 0.72·11 = 11.22;  A1 = 2 - 1 = 1 (no bootstrap, no carry)
     //   A0 = (1 + 0.9·1 - 0.5) + 0.72·1 = 2.12
-    QTest::newRow("truncated: bootstraps") << static_cast<int>(StepEnd::kTruncated)
-                                           << QList<double>{2.12, 1.0, 11.22, 11.0};
+    QTest::newRow("truncated: bootstraps")
+        << static_cast<int>(StepEnd::kTruncated) << QList<double>{2.12, 1.0, 11.22, 11.0};
     // step 3 terminated: A3 = 4 - 2 = 2, A2 = 3.3 + 0.72·2 = 4.74
-    QTest::newRow("terminated: no bootstrap") << static_cast<int>(StepEnd::kTerminated)
-                                              << QList<double>{2.12, 1.0, 4.74, 2.0};
+    QTest::newRow("terminated: no bootstrap")
+        << static_cast<int>(StepEnd::kTerminated) << QList<double>{2.12, 1.0, 4.74, 2.0};
   }
   void matchesHandCalculation() {
     QFETCH(int, last_end);
@@ -38,8 +37,9 @@ class GaeTest : public QObject {
                                        static_cast<StepEnd>(last_end)};
     const GaeResult r = ComputeGae(rewards, values, bootstrap, ends, 0.9, 0.8);
     for (int i = 0; i < 4; ++i) {
-      QVERIFY2(std::abs(r.advantages[i] - advantages[i]) < 1e-12,
-               qPrintable(QString("step %1: %2 vs %3").arg(i).arg(r.advantages[i]).arg(advantages[i])));
+      QVERIFY2(
+          std::abs(r.advantages[i] - advantages[i]) < 1e-12,
+          qPrintable(QString("step %1: %2 vs %3").arg(i).arg(r.advantages[i]).arg(advantages[i])));
       QVERIFY(std::abs(r.returns[i] - (advantages[i] + values[i])) < 1e-12);
     }
   }

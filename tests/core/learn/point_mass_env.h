@@ -3,13 +3,13 @@
 // problem the TRPO tests learn. Reward 1 − ½|p|² per step; leaving |p| < 1.5 m terminates;
 // 50 steps (2 s) truncate.
 
+#include <mujoco/mujoco.h>
+
 #include <cstring>
 #include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
-
-#include <mujoco/mujoco.h>
 
 #include "core/sim/environment.h"
 

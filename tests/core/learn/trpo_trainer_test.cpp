@@ -1,8 +1,9 @@
 // Tests of core/learn/trpo_trainer.h on a MuJoCo point mass: learning, determinism, exact
 // resume from a checkpoint, export and curriculum hand-over.
 
-#include <QtTest>
+#include "core/learn/trpo_trainer.h"
 
+#include <QtTest>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "core/learn/trpo_trainer.h"
 #include "tests/core/learn/point_mass_env.h"
 
 namespace exo {
@@ -86,9 +86,10 @@ class TrpoTrainerTest : public QObject {
       qInfo().noquote() << Describe(stats.back()) << "steps/s" << stats.back().steps_per_second;
     }
     const double first = stats[0].mean_episode_return;
-    const double last = (stats[iterations - 3].mean_episode_return +
-                         stats[iterations - 2].mean_episode_return +
-                         stats[iterations - 1].mean_episode_return) / 3.0;
+    const double last =
+        (stats[iterations - 3].mean_episode_return + stats[iterations - 2].mean_episode_return +
+         stats[iterations - 1].mean_episode_return) /
+        3.0;
     QVERIFY2(last > first + 8.0, qPrintable(QString("first %1, last %2").arg(first).arg(last)));
     QCOMPARE(stats.back().total_steps, int64_t{iterations * 2000});
     int accepted = 0;
@@ -132,8 +133,8 @@ class TrpoTrainerTest : public QObject {
     QCOMPARE(resumed->total_steps(), int64_t{4000});
     QCOMPARE(resumed->config().max_kl, 0.02);
     const IterationStats third = resumed->Iterate();
-    QVERIFY2(SameStats(third, reference[2]), qPrintable(Describe(third) + " / " +
-                                                        Describe(reference[2])));
+    QVERIFY2(SameStats(third, reference[2]),
+             qPrintable(Describe(third) + " / " + Describe(reference[2])));
     QVERIFY(SameState(*resumed, uninterrupted));
   }
 
@@ -145,8 +146,9 @@ class TrpoTrainerTest : public QObject {
       TrpoTrainer::FromCheckpoint(path, PointMassFactory());
       QFAIL("accepted a policy model file as a checkpoint");
     } catch (const std::runtime_error& e) {
-      QVERIFY2(QString(e.what()).contains("TRPO checkpoint") &&
-                   QString(e.what()).contains("bad magic"), e.what());
+      QVERIFY2(
+          QString(e.what()).contains("TRPO checkpoint") && QString(e.what()).contains("bad magic"),
+          e.what());
     }
   }
 

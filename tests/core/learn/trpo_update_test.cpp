@@ -1,13 +1,12 @@
 // Tests of core/learn/trpo_update.h: conjugate gradient, the trust-region step, the value fit.
 
-#include <QtTest>
+#include "core/learn/trpo_update.h"
 
+#include <QtTest>
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
-
-#include "core/learn/trpo_update.h"
 
 namespace exo {
 namespace {
@@ -42,8 +41,8 @@ class TrpoUpdateTest : public QObject {
     QVERIFY2((spd * x - b).norm() < 1e-3f * b.norm(), std::to_string((spd * x - b).norm()).c_str());
     QVERIFY(calls <= 5);
     // fewer iterations: a worse but still descending solution
-    const Eigen::VectorXf x1 = ConjugateGradient([&](const Eigen::VectorXf& v) {
-      return Eigen::VectorXf(spd * v); }, b, 1);
+    const Eigen::VectorXf x1 =
+        ConjugateGradient([&](const Eigen::VectorXf& v) { return Eigen::VectorXf(spd * v); }, b, 1);
     QVERIFY((spd * x1 - b).norm() > (spd * x - b).norm());
   }
 
@@ -74,7 +73,8 @@ class TrpoUpdateTest : public QObject {
     Eigen::MatrixXf actions = RandomMatrix(2, 400, rng) * std::exp(-1.0f);
     // the better actions are those with a large first component
     Eigen::VectorXd advantages = actions.row(0).transpose().cast<double>();
-    advantages = (advantages.array() - advantages.mean()) / std::sqrt((advantages.array() - advantages.mean()).square().mean());
+    advantages = (advantages.array() - advantages.mean()) /
+                 std::sqrt((advantages.array() - advantages.mean()).square().mean());
     TrpoConfig config;
     config.fvp_fraction = fvp_fraction;
     const Eigen::VectorXf before = policy.Parameters();
@@ -129,7 +129,8 @@ class TrpoUpdateTest : public QObject {
     for (int i = 0; i < 30; ++i) {
       last = FitValue(value, adam, obs, targets, 1, 64, 2 + static_cast<uint64_t>(i));
     }
-    QVERIFY2(last < 0.1 * initial, (std::to_string(last) + " vs " + std::to_string(initial)).c_str());
+    QVERIFY2(last < 0.1 * initial,
+             (std::to_string(last) + " vs " + std::to_string(initial)).c_str());
     QCOMPARE(adam.step_count(), int64_t{31 * 8});
   }
 };

@@ -1,14 +1,13 @@
 // Tests of core/nn/gaussian_policy.h: log-prob and its gradient, KL, entropy, sampling, and the
 // analytic Fisher-vector product against an explicit Fisher matrix built from Jacobians.
 
-#include <QtTest>
+#include "core/nn/gaussian_policy.h"
 
+#include <QtTest>
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <string>
-
-#include "core/nn/gaussian_policy.h"
 
 namespace exo {
 namespace {
@@ -165,8 +164,8 @@ class GaussianPolicyTest : public QObject {
              (std::to_string(error) + " vs |Fv| " + std::to_string(expected.norm())).c_str());
     const double ufv = u.cast<double>().dot(fv.cast<double>());
     const double vfu = v.cast<double>().dot(fu.cast<double>());
-    QVERIFY2(std::abs(ufv - vfu) < 1e-5 * std::abs(ufv), (std::to_string(ufv) + " vs " +
-                                                            std::to_string(vfu)).c_str());
+    QVERIFY2(std::abs(ufv - vfu) < 1e-5 * std::abs(ufv),
+             (std::to_string(ufv) + " vs " + std::to_string(vfu)).c_str());
     QVERIFY(v.cast<double>().dot(fv.cast<double>()) > 0);  // positive semi-definite
   }
 

@@ -1,13 +1,13 @@
 // Tests of core/nn/mlp.h: a forward pass computed by hand, gradients and forward-mode
 // derivatives against finite differences, and an allocation-free single-sample pass.
 
-#include <QtTest>
+#include "core/nn/mlp.h"
 
+#include <QtTest>
 #include <cmath>
 #include <random>
 #include <string>
 
-#include "core/nn/mlp.h"
 #include "core/nn/model_file.h"
 #include "tests/core/nn/allocation_counter.h"
 
@@ -72,7 +72,7 @@ class MlpTest : public QObject {
     QVERIFY2(std::abs(y(0, 0) - expected) < 1e-6, std::to_string(y(0, 0)).c_str());
     // x = 0: out = W2 f(b1) + b2
     auto f = [&](double z) {
-      return activation == static_cast<int>(Activation::kTanh) ? std::tanh(z)
+      return activation == static_cast<int>(Activation::kTanh)   ? std::tanh(z)
              : activation == static_cast<int>(Activation::kRelu) ? std::max(z, 0.0)
                                                                  : z;
     };
@@ -96,7 +96,8 @@ class MlpTest : public QObject {
     Mlp net(3, {5, 4, 2}, {act, act, Activation::kLinear});
     net.InitializeXavier(rng);
     // non-zero biases so that every parameter matters
-    Eigen::VectorXf p = net.Parameters() + 0.1f * RandomMatrix(static_cast<int>(net.NumParameters()), 1, rng);
+    Eigen::VectorXf p =
+        net.Parameters() + 0.1f * RandomMatrix(static_cast<int>(net.NumParameters()), 1, rng);
     net.SetParameters(p);
     const Eigen::MatrixXf x = RandomMatrix(3, 6, rng);
     const Eigen::MatrixXf c = RandomMatrix(2, 6, rng);

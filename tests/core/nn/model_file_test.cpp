@@ -1,7 +1,8 @@
 // Tests of core/nn/model_file.h: bit-identical round trip and one clear error per corruption.
 
-#include <QtTest>
+#include "core/nn/model_file.h"
 
+#include <QtTest>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -10,7 +11,6 @@
 #include <string>
 
 #include "core/nn/binary_io.h"
-#include "core/nn/model_file.h"
 
 namespace exo {
 namespace {
@@ -96,16 +96,26 @@ class ModelFileTest : public QObject {
   void corruptFileGivesClearError_data() {
     QTest::addColumn<QString>("corruption");
     QTest::addColumn<QString>("expected");
-    QTest::newRow("missing") << "missing" << "not found";
-    QTest::newRow("truncated payload") << "truncate_half" << "truncated (expected ";
-    QTest::newRow("truncated header") << "truncate_10" << "truncated (expected at least 24 bytes, got 10)";
-    QTest::newRow("bad magic") << "magic" << "bad magic";
-    QTest::newRow("wrong version") << "version" << "wrong format version (found 99, supported 1)";
-    QTest::newRow("checksum") << "flip_payload" << "checksum mismatch";
-    QTest::newRow("trailing bytes") << "append" << "trailing bytes";
-    QTest::newRow("spec mismatch") << "spec" << "observation-spec mismatch (file 5, code 6)";
-    QTest::newRow("observation size") << "obs_size" << "shape mismatch: observation size is 7, expected 8";
-    QTest::newRow("action size") << "act_size" << "shape mismatch: action size is 3, expected 2";
+    QTest::newRow("missing") << "missing"
+                             << "not found";
+    QTest::newRow("truncated payload") << "truncate_half"
+                                       << "truncated (expected ";
+    QTest::newRow("truncated header") << "truncate_10"
+                                      << "truncated (expected at least 24 bytes, got 10)";
+    QTest::newRow("bad magic") << "magic"
+                               << "bad magic";
+    QTest::newRow("wrong version") << "version"
+                                   << "wrong format version (found 99, supported 1)";
+    QTest::newRow("checksum") << "flip_payload"
+                              << "checksum mismatch";
+    QTest::newRow("trailing bytes") << "append"
+                                    << "trailing bytes";
+    QTest::newRow("spec mismatch") << "spec"
+                                   << "observation-spec mismatch (file 5, code 6)";
+    QTest::newRow("observation size") << "obs_size"
+                                      << "shape mismatch: observation size is 7, expected 8";
+    QTest::newRow("action size") << "act_size"
+                                 << "shape mismatch: action size is 3, expected 2";
   }
   void corruptFileGivesClearError() {
     QFETCH(QString, corruption);

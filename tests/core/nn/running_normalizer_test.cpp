@@ -1,12 +1,12 @@
 // Tests of core/nn/running_normalizer.h and core/nn/adam.h.
 
-#include <QtTest>
+#include "core/nn/running_normalizer.h"
 
+#include <QtTest>
 #include <cmath>
 #include <random>
 
 #include "core/nn/adam.h"
-#include "core/nn/running_normalizer.h"
 
 namespace exo {
 

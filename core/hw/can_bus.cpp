@@ -41,6 +41,10 @@ class CanBus::Worker final : public QObject, public CanFrameSink {
              (error.isEmpty() ? std::string("unknown plugin or interface") : error.toStdString()));
       return;
     }
+    if (device_->error() != QCanBusDevice::NoError) {  // e.g. virtualcan "Invalid interface"
+      Report("cannot create the device: " + device_->errorString().toStdString());
+      return;
+    }
     // error frames (bus-off, error passive) from socketcan; ignored by virtualcan
     device_->setConfigurationParameter(QCanBusDevice::ErrorFilterKey,
                                        QVariant::fromValue(QCanBusFrame::FrameErrors(

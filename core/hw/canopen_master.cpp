@@ -162,8 +162,9 @@ void CanOpenMaster::SetPhase(MasterPhase p) {
     std::lock_guard lock(phase_mutex_);
     phase_ = p;
   }
+  // whoever wakes up on the new phase sees the snapshot that led to it
+  Publish(last_now_);
   phase_cv_.notify_all();
-  dirty_ = true;
 }
 
 void CanOpenMaster::Event(EventType type, int32_t code, double value, const char* fmt, ...) {
@@ -226,6 +227,7 @@ void CanOpenMaster::CancelSdo(const std::string& why) {
 }
 
 void CanOpenMaster::OnStart(BusTime now, CanFrameSink& /*out*/) {
+  last_now_ = now;
   started_ = true;
   next_heartbeat_ = now;
 }
@@ -264,6 +266,7 @@ void CanOpenMaster::CheckHeartbeats(BusTime now) {
 }
 
 void CanOpenMaster::OnFrame(const CanFrame& frame, BusTime now, CanFrameSink& out) {
+  last_now_ = now;
   const CobInfo cob = DecodeCobId(frame.id);
   switch (cob.function) {
     case CobFunction::kSdoTx: {
@@ -328,6 +331,7 @@ void CanOpenMaster::OnBusFault(BusFault fault, BusTime /*now*/) {
 }
 
 void CanOpenMaster::Poll(BusTime now, CanFrameSink& out) {
+  last_now_ = now;
   std::vector<std::function<void(BusTime, CanFrameSink&)>> inbox;
   {
     std::lock_guard lock(inbox_mutex_);

@@ -133,7 +133,8 @@ class CanOpenMaster final : public CanParticipant {
 
   // ---- control thread ----
   /// Target angles (rad) and velocities (rad/s, feed-forward where the profile maps one) for
-  /// the next SYNC, indexed by ExoJoint. Clamped to the configured limits.
+  /// the next SYNC, indexed by ExoJoint. Clamped to the configured limits. A command that is
+  /// not renewed before the following SYNC keeps its position with zero feed-forward.
   void WriteTargets(const std::array<double, kExoJointCount>& q_rad,
                     const std::array<double, kExoJointCount>& qd_rad_s) noexcept;
   JointActuals LatestActuals() const noexcept;
@@ -236,12 +237,14 @@ class CanOpenMaster final : public CanParticipant {
 
   // I/O thread state
   BusTime deadline_{};
+  BusTime last_now_{};  // time of the current callback
   BusTime next_sync_{};
   BusTime next_heartbeat_{};
   bool sync_active_ = false;
   bool started_ = false;
   uint64_t sync_count_ = 0;
   uint64_t seq_at_enable_ = 0;
+  uint64_t last_command_seq_ = 0;
   bool releasing_ = false;
   bool dirty_ = false;
   SensorActuals sensors_work_{};

@@ -55,6 +55,8 @@ void CanOpenMaster::RunCycle(BusTime /*now*/, CanFrameSink& out) {
     cmd = command_;
   }
   const bool running = phase_ == MasterPhase::kOperational;
+  const bool fresh = cmd.seq != last_command_seq_;
+  last_command_seq_ = cmd.seq;
   for (std::size_t j = 0; j < kExoJointCount; ++j) {
     DriveRuntime& d = drives_[j];
     if (!d.slave->present) continue;
@@ -68,8 +70,11 @@ void CanOpenMaster::RunCycle(BusTime /*now*/, CanFrameSink& out) {
       const double q = std::clamp(cmd.q[j], c.position_min_rad, c.position_max_rad);
       d.clamped = q != cmd.q[j];
       d.target = c.PositionToCounts(q);
-      d.target_velocity = c.VelocityToCounts(
-          std::clamp(cmd.qd[j], -c.velocity_limit_rad_s, c.velocity_limit_rad_s));
+      // a command not renewed since the last SYNC holds its position without feed-forward
+      if (fresh) {
+        d.target_velocity = c.VelocityToCounts(
+            std::clamp(cmd.qd[j], -c.velocity_limit_rad_s, c.velocity_limit_rad_s));
+      }
     }  // else: hold the last target
     for (std::size_t p = 0; p < d.profile->rpdo.size(); ++p) {
       const PdoMap& map = d.profile->rpdo[p];

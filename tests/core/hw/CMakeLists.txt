@@ -4,3 +4,6 @@ exo_add_test(cia402_test SOURCES cia402_test.cpp LIBS exo::hw LABELS hw TIMEOUT 
 exo_add_test(can_protocol_test SOURCES can_protocol_test.cpp LIBS exo::hw LABELS hw TIMEOUT 30)
 exo_add_test(drive_config_test SOURCES drive_config_test.cpp LIBS exo::hw LABELS hw TIMEOUT 30)
 exo_add_test(canopen_memory_test SOURCES canopen_memory_test.cpp LIBS exo::hw LABELS hw TIMEOUT 60)
+# real frames over Qt's virtualcan plugin; each run takes its own free TCP port
+exo_add_test(canopen_virtualcan_test SOURCES canopen_virtualcan_test.cpp LIBS exo::hw
+  LABELS "hw;virtualcan" TIMEOUT 60)

@@ -4,8 +4,20 @@
 
 namespace exo {
 
-SimBackend::SimBackend(std::unique_ptr<ExoSimulation> sim, double start_phase) : sim_(std::move(sim)) {
+SimBackend::SimBackend(std::unique_ptr<ExoSimulation> sim, double start_phase)
+    : sim_(std::move(sim)), qpos_(sim_->Model()->nq) {
   sim_->Reset(start_phase);
+  PublishQpos();
+}
+
+void SimBackend::PublishQpos() {
+  std::lock_guard lock(qpos_mutex_);
+  std::copy(sim_->Data()->qpos, sim_->Data()->qpos + qpos_.size(), qpos_.begin());
+}
+
+void SimBackend::CopyQpos(double* out) const {
+  std::lock_guard lock(qpos_mutex_);
+  std::copy(qpos_.begin(), qpos_.end(), out);
 }
 
 BackendStatus SimBackend::Read(RobotState* state) noexcept {
@@ -14,15 +26,9 @@ BackendStatus SimBackend::Read(RobotState* state) noexcept {
 }
 
 BackendStatus SimBackend::Apply(const JointTargets& targets) noexcept {
-  if (holding_) {
-    // hold: keep the position of the moment the hold began, with zero target velocity
-    switch (sim_->Step(hold_)) {
-      case TickStatus::kNonFinite: return BackendStatus::kNonFinite;
-      case TickStatus::kFallen: return BackendStatus::kFallen;
-      case TickStatus::kOk: return BackendStatus::kOk;
-    }
-  }
-  const TickStatus s = sim_->Step(targets);
+  // a hold keeps the position of the moment it began, with zero target velocity
+  const TickStatus s = sim_->Step(holding_ ? hold_ : targets);
+  PublishQpos();
   pending_fired_ = sim_->FiredCount();
   switch (s) {
     case TickStatus::kNonFinite: return BackendStatus::kNonFinite;

@@ -2,6 +2,8 @@
 // The MuJoCo simulation as a session backend.
 
 #include <memory>
+#include <mutex>
+#include <vector>
 
 #include "core/control/backend.h"
 #include "core/sim/exo_simulation.h"
@@ -21,8 +23,13 @@ class SimBackend final : public Backend {
   BackendStatus Apply(const JointTargets& targets) noexcept override;
   void Hold() noexcept override;
   std::size_t TakeEvents(SessionEvent* out, std::size_t max) noexcept override;
-  /// The simulation (for rendering: copy qpos under the runner's snapshot lock).
+  /// The simulation. Control thread only while a session runs (other threads: CopyQpos).
   const ExoSimulation& Simulation() const { return *sim_; }
+  /// Any thread: copies the generalized positions of the last completed tick (Model()->nq
+  /// values) under a short lock, for a renderer on another thread (DESIGN.md "Rendering").
+  void CopyQpos(double* out) const;
+  /// The model, immutable while the backend lives: renderers may read it from any thread.
+  const mjModel* Model() const { return sim_->Model(); }
 
  private:
   std::unique_ptr<ExoSimulation> sim_;
@@ -30,6 +37,9 @@ class SimBackend final : public Backend {
   bool holding_ = false;
   bool interaction_was_active_ = false;
   std::size_t pending_fired_ = 0;
+  mutable std::mutex qpos_mutex_;
+  std::vector<double> qpos_;
+  void PublishQpos();
 };
 
 }  // namespace exo

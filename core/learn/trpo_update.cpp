@@ -114,7 +114,9 @@ PolicyStepResult TrpoPolicyStep(GaussianPolicy& policy, const Eigen::MatrixXf& o
   float fraction = 1.0f;
   for (int k = 0; k < config.line_search_steps; ++k, fraction *= 0.5f) {
     const Evaluation e = evaluate(old_parameters + fraction * full_step);
-    if (std::isfinite(e.kl) && e.kl <= config.max_kl && e.improvement > 0) {
+    // the full step meets max_kl to second order, so its true KL is usually a little above it;
+    // like OpenAI baselines, accept up to 1.5 max_kl instead of halving every step
+    if (std::isfinite(e.kl) && e.kl <= 1.5 * config.max_kl && e.improvement > 0) {
       result.kl = e.kl;
       result.surrogate_improvement = e.improvement;
       result.backtracks = k;

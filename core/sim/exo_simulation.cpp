@@ -108,6 +108,7 @@ void ExoSimulation::Reset(double phase) {
   mj_resetData(m, d);
   phase0_ = WrapPhase(phase);
   time_ = 0;
+  ticks_ = 0;
   reference_ = gait_->At(phase0_);
   const GaitState& r = reference_;
   d->qpos[0] = 0;
@@ -212,7 +213,7 @@ TickStatus ExoSimulation::Step(const JointTargets& targets) {
     ApplyExternalForces();
     mj_step(m, d);
   }
-  time_ += config_.control_dt;
+  time_ = static_cast<double>(++ticks_) * config_.control_dt;
   for (ActivePush& p : pushes_) {
     if (p.active && p.until_s >= 0 && time_ >= p.until_s) p.active = false;
   }

@@ -136,6 +136,9 @@ class ExoSimulation {
   std::size_t fired_count_ = 0;
   int pelvis_body_ = -1, right_foot_body_ = -1, substeps_ = 1;
   double total_mass_ = 0, time_ = 0, phase0_ = 0;
+  // control steps since Reset; time_ = ticks_ * control_dt (summing control_dt drifts below
+  // the nominal instant, e.g. 10 x 0.02 = 0.19999999999999998, and time triggers fire late)
+  long long ticks_ = 0;
   Eigen::Vector3d applied_force_ = Eigen::Vector3d::Zero();
   GaitState reference_;
   bool fallen_ = false, right_foot_loaded_ = false;

@@ -5,6 +5,9 @@
 // under the ~2.4 s the two workers need to collect the 6000 steps (~2.5 k steps/s per core,
 // DESIGN.md), so that rollouts, not updates, bound training. Run:
 // `build/bench/trpo_update_bench`.
+// Measured 2026-12 here (2 shared cores, load ~4.5, CPU time): FVP on 1200 samples 92 ms,
+// policy gradient on 6000 537 ms, whole policy step 1.75 s, value fit (5 epochs) 0.47 s —
+// about 2.2 s CPU per update, single-threaded; wall time was ~2.5x that under contention.
 
 #include <benchmark/benchmark.h>
 

@@ -3,8 +3,10 @@
 //
 // Figure to reach: <= 50 µs per call on one core of the target PC (the tick at 30-50 Hz has
 // 20-33 ms, shared with the recognizer, the corrector and the simulation/drive I/O).
-// Measured here (AMD EPYC VM, 2 cores shared, Release, SSE2 Eigen): see the report in the
-// commit that added it; re-run with `build/bench/policy_forward_bench`.
+// Measured 2026-12 on this machine (AMD EPYC VM, 2 cores shared with other jobs, Release -O3,
+// SSE2 Eigen 3.4): PolicyModel::Act 28 µs wall / 26 µs CPU (median of 5), mean network alone
+// 27 µs. Under heavy contention (load 4.6 on 2 cores) wall time rose to 70-90 µs, CPU ~35 µs.
+// Re-run: `build/bench/policy_forward_bench --benchmark_repetitions=5`.
 
 #include <benchmark/benchmark.h>
 

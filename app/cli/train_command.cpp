@@ -119,9 +119,14 @@ int Train(const std::vector<std::string>& argv) {
     if (trainer->iteration() % kSaveInterval == 0) save();
   }
   save();
+  if (g_interrupted.load()) {
+    // no final.policy: the stage is not finished, and the curriculum script resumes it
+    std::cout << "interrupted; resume with --resume " << out << "/checkpoint_latest.ckpt" << std::endl;
+    return 130;
+  }
   trainer->ExportPolicyModel(out + "/final.policy");
-  std::cout << (g_interrupted.load() ? "interrupted; " : "done; ") << "checkpoint "
-            << out << "/checkpoint_latest.ckpt, policy " << out << "/final.policy" << std::endl;
+  std::cout << "done; checkpoint " << out << "/checkpoint_latest.ckpt, policy " << out
+            << "/final.policy" << std::endl;
   return 0;
 }
 

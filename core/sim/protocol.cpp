@@ -32,6 +32,14 @@ double Number(const json& j, const char* key, const Where& w) {
   return j[key].get<double>();
 }
 
+// an optional string; another type is an error (json::value() would throw a type_error that
+// names neither the field nor the event)
+std::string Text(const json& j, const char* key, const char* field, const char* fallback, const Where& w) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_string()) w.Fail(field, "expected a string, got " + j[key].dump());
+  return j[key].get<std::string>();
+}
+
 // a number or a [lo, hi] range
 void Range(const json& j, const char* key, const Where& w, double lo_limit, double hi_limit,
            double* lo, double* hi) {
@@ -92,7 +100,7 @@ PerturbationEvent ParseEvent(const json& j, const Where& w) {
       if (!found) w.Fail("trigger.joint", "unknown joint '" + name + "', expected right_hip, left_hip, right_knee or left_knee");
       e.flexion_rad = Number(t, "flexion_rad", w);
       if (std::abs(e.flexion_rad) > 2.5) w.Fail("trigger.flexion_rad", "must be within ±2.5 rad");
-      const std::string dir = t.value("direction", "rising");
+      const std::string dir = Text(t, "direction", "trigger.direction", "rising", w);
       if (dir != "rising" && dir != "falling") w.Fail("trigger.direction", "expected rising or falling");
       e.rising = dir == "rising";
       break;
@@ -110,7 +118,7 @@ PerturbationEvent ParseEvent(const json& j, const Where& w) {
   } else {
     w.Fail("segment", "expected a name or a non-empty list of names");
   }
-  e.kind = Enum<PerturbationKind>(j.value("kind", "push"), kKindNames, "kind", w);
+  e.kind = Enum<PerturbationKind>(Text(j, "kind", "kind", "push", w), kKindNames, "kind", w);
   Range(j, "magnitude_n", w, 0, 1000, &e.magnitude_lo_n, &e.magnitude_hi_n);
   if (j.contains("direction")) {
     const json& d = j["direction"];
@@ -145,11 +153,19 @@ Protocol Protocol::FromJson(const std::string& text, const std::string& origin) 
     throw std::invalid_argument("protocol " + origin + " is not valid JSON: " + e.what());
   }
   if (!doc.is_object()) throw std::invalid_argument("protocol " + origin + ": expected a JSON object");
+  const auto field = [&](const char* key) -> std::string {
+    if (!doc.contains(key)) return "";
+    if (!doc[key].is_string()) {
+      throw std::invalid_argument("protocol " + origin + ": field '" + key + "' must be a string, got " +
+                                  doc[key].dump());
+    }
+    return doc[key].get<std::string>();
+  };
   Protocol p;
-  p.name = doc.value("name", "");
+  p.name = field("name");
   if (p.name.empty()) throw std::invalid_argument("protocol " + origin + ": field 'name' is missing or empty");
-  p.description = doc.value("description", "");
-  p.source = doc.value("source", "");
+  p.description = field("description");
+  p.source = field("source");
   if (!doc.contains("events") || !doc["events"].is_array()) {
     throw std::invalid_argument("protocol " + origin + ": field 'events' must be a list");
   }

@@ -240,15 +240,38 @@ class ModelTest : public QObject {
     QCOMPARE(m->sensor_objid[sensor], s);
   }
 
-  void neutralPoseStandsOnTheSoles() {
-    // the helper's pelvis height puts the soles on the floor in the neutral pose
+  void standingPosesPutTheSolesFlatOnTheFloor_data() {
+    QTest::addColumn<double>("lean");
+    QTest::newRow("neutral") << 0.0;
+    QTest::newRow("quiet stance") << test::kQuietStanceLean;
+  }
+  void standingPosesPutTheSolesFlatOnTheFloor() {
+    // the test helper's standing "gait": every sole cell at z = 0
+    QFETCH(double, lean);
+    QCOMPARE(kJointNames[test::kRightHipY], std::string_view("right_hip_y"));
+    QCOMPARE(kJointNames[test::kLeftHipY], std::string_view("left_hip_y"));
+    QCOMPARE(kJointNames[test::kRightAnkleY], std::string_view("right_ankle_y"));
+    QCOMPARE(kJointNames[test::kLeftAnkleY], std::string_view("left_ankle_y"));
     const mjModel* m = model_.get();
     MjDataPtr d = MakeData(m);
-    d->qpos[2] = test::kNeutralPelvisHeight;
+    const GaitState pose = test::StandingGait(lean)->At(0.37);
+    d->qpos[2] = pose.root_pos.z();
+    for (std::size_t i = 0; i < kJointCount; ++i) d->qpos[7 + i] = pose.q[i];
     mj_kinematics(m, d.get());
-    for (const char* site : {"right_heel_medial", "left_toe_lateral"}) {
-      QVERIFY(std::abs(d->site_xpos[3 * Id(m, mjOBJ_SITE, site) + 2]) < 1e-9);
+    for (const char* side : {"right", "left"}) {
+      for (const char* cell : {"heel_medial", "heel_lateral", "toe_medial", "toe_lateral"}) {
+        const std::string name = std::string(side) + "_" + cell;
+        const double z = d->site_xpos[3 * Id(m, mjOBJ_SITE, name) + 2];
+        QVERIFY2(std::abs(z) < 1e-9, qPrintable(QString("%1 at z = %2").arg(name.c_str()).arg(z)));
+      }
     }
+    // quiet stance: the CoM is over the middle of the feet, the neutral pose's is near the heels
+    mj_comPos(m, d.get());
+    const double com_x = d->subtree_com[3 * 1];
+    const double heel = d->site_xpos[3 * Id(m, mjOBJ_SITE, "right_heel_medial")];
+    const double toe = d->site_xpos[3 * Id(m, mjOBJ_SITE, "right_toe_medial")];
+    const double along = (com_x - heel) / (toe - heel);  // 0 at the heel cells, 1 at the toes
+    QVERIFY2(lean > 0 ? (along > 0.3 && along < 0.7) : along < 0.3, qPrintable(QString::number(along)));
   }
 
  private:

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "core/control/robot_state.h"
+#include "core/control/safety_supervisor.h"
 #include "core/session/session_event.h"
 
 namespace exo {
@@ -30,6 +31,8 @@ class Backend {
   virtual BackendStatus Apply(const JointTargets& targets) noexcept = 0;
   /// Safe reaction: hold the current position (hardware: CiA 402 quick stop).
   virtual void Hold() noexcept = 0;
+  /// Health of the link to the hardware (simulation: always healthy).
+  virtual BackendHealth Health() const noexcept { return {}; }
   /// Moves up to `max` events raised since the last call (perturbations, faults) into `out`.
   virtual std::size_t TakeEvents(SessionEvent* out, std::size_t max) noexcept = 0;
 };

@@ -48,11 +48,13 @@ SessionRunner::SessionRunner(SessionConfig config, Backend& backend, WearerModel
       sinks_(std::move(sinks)),
       metrics_(metrics),
       observation_(kObservationSize),
+      safety_(config.safety),
       dt_(backend.ControlPeriod()) {
   config_.Validate();
   commands_.reserve(kMaxQueuedCommands);
   recent_.resize(std::max<std::size_t>(1, config_.recent_samples));
   controller_.Reset();
+  safety_.Reset();
 }
 
 SessionRunner::~SessionRunner() {
@@ -76,7 +78,11 @@ void SessionRunner::DrainCommands() {
   for (SessionCommand c : commands_) {
     switch (c) {
       case SessionCommand::kPause:
-        if (!paused_) Emit(SessionEvent::Make(state_.time_s, EventType::kPause, "paused by the operator"));
+        if (!paused_) {
+          Emit(SessionEvent::Make(state_.time_s, EventType::kPause, "paused by the operator"));
+          pause_targets_.q = state_.q;
+          pause_targets_.qd.fill(0);
+        }
         paused_ = true;
         break;
       case SessionCommand::kResume:
@@ -137,11 +143,25 @@ bool SessionRunner::Tick() {
 
   uint32_t control_flags = 0;
   bool hold = paused_;
+  SafetyVerdict verdict;
   if (!paused_) {
     wearer_.Compute(in, &targets_);
     hold = controller_.Compute(in, &targets_, &control_flags) == ControlStatus::kHold;
+    if (hold) {
+      // the controller could not command: its exo joints keep their position this tick
+      for (std::size_t j : kExoJointIndex) {
+        targets_.q[j] = state_.q[j];
+        targets_.qd[j] = 0;
+      }
+    }
+    verdict = safety_.Check(state_, backend_.Health(), last_tick_overran_, &targets_);
+    if (verdict.onset) {
+      Emit(SessionEvent::Make(state_.time_s, EventType::kSafetyReaction, verdict.message, verdict.code));
+    }
+    hold = hold || verdict.reaction >= SafetyReaction::kHold;
+  } else {
+    targets_ = pause_targets_;
   }
-  if (hold) backend_.Hold();
 
   Sample s;
   s.time_s = state_.time_s;
@@ -150,7 +170,7 @@ bool SessionRunner::Tick() {
     const std::size_t j = kExoJointIndex[e];
     s.q[e] = state_.q[j];
     s.q_ref[e] = reference_.q[j];
-    s.command[e] = hold ? state_.q[j] : targets_.q[j];
+    s.command[e] = targets_.q[j];
   }
   s.zmp = {state_.zmp.x(), state_.zmp.y()};
   s.cop = {state_.cop.x(), state_.cop.y()};
@@ -180,6 +200,11 @@ bool SessionRunner::Tick() {
   if (read == BackendStatus::kFallen && config_.stop_on_fall) {
     Emit(SessionEvent::Make(s.time_s, EventType::kFall, "fall detected"));
     outcome_ = SessionOutcome::kFallen;
+    return false;
+  }
+  if (verdict.reaction == SafetyReaction::kStop) {
+    backend_.Hold();
+    outcome_ = SessionOutcome::kFault;
     return false;
   }
   if (read == BackendStatus::kFault || read == BackendStatus::kNonFinite) {
@@ -216,6 +241,7 @@ SessionOutcome SessionRunner::Run() {
     if (!config_.realtime) continue;
     next += period;
     const auto now = Clock::now();
+    last_tick_overran_ = now > next;
     if (now > next) {
       ++overruns_;
       // far behind (a debugger, a stall): re-sync instead of running a burst of late ticks

@@ -12,6 +12,7 @@
 #include "core/control/backend.h"
 #include "core/control/controller.h"
 #include "core/control/observation.h"
+#include "core/control/safety_supervisor.h"
 #include "core/metrics/metrics_accumulator.h"
 #include "core/session/sample_sink.h"
 
@@ -25,6 +26,7 @@ struct SessionConfig {
   bool realtime = false;      ///< tick on wall-clock deadlines; else as fast as possible
   bool stop_on_fall = true;   ///< end the session when the backend reports a fall
   std::size_t recent_samples = 1024;  ///< ring of recent samples for the UI
+  SafetyLimits safety;        ///< the supervisor's limits (force threshold: session params)
 
   /// Throws std::invalid_argument naming the field if out of range.
   void Validate() const;
@@ -94,8 +96,11 @@ class SessionRunner {
   std::vector<float> observation_;
   JointTargets targets_;
   std::array<SessionEvent, 16> events_;
+  SafetySupervisor safety_;
+  JointTargets pause_targets_;  // the posture held while paused
   double dt_;
   uint64_t ticks_ = 0, overruns_ = 0, overflows_ = 0;
+  bool last_tick_overran_ = false;
   bool paused_ = false;
   SessionOutcome outcome_ = SessionOutcome::kRunning;
 

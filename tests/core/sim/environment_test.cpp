@@ -1,0 +1,384 @@
+// ExoEnvironment (core/sim/exo_environment.h): reproducible resets, the spec-v1 observation
+// layout (core/control/observation.h), the rewards of §2.2 by hand, Table 2/10 stages and the
+// episode's end.
+#include <QtTest>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "core/control/observation.h"
+#include "core/sim/curriculum.h"
+#include "core/sim/exo_environment.h"
+#include "tests/core/sim/sim_test_support.h"
+
+using namespace exo;
+
+Q_DECLARE_METATYPE(ForceLeg)
+
+namespace {
+
+using Obs = std::array<float, kObservationSize>;
+using Act = std::array<float, kActionSize>;
+
+ExoEnvironmentConfig Config(int stage = 1) {
+  ExoEnvironmentConfig c;
+  c.stage = Stage(stage);
+  return c;
+}
+
+Act RandomAction(std::mt19937_64& rng, float scale) {
+  std::uniform_real_distribution<float> u(-scale, scale);
+  Act a;
+  for (float& v : a) v = u(rng);
+  return a;
+}
+
+bool Same(const Obs& a, const Obs& b) { return std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0; }
+
+}  // namespace
+
+class EnvironmentTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void sizes() {
+    ExoEnvironment env(Config(), test::WalkingGait());
+    QCOMPARE(env.ObservationSize(), std::size_t{112});
+    QCOMPARE(env.ActionSize(), std::size_t{60});
+  }
+
+  void resetIsDeterministicPerSeed() {
+    // stage 4 also draws the random interaction forces from the episode's generator
+    ExoEnvironment a(Config(4), test::WalkingGait()), b(Config(4), test::WalkingGait());
+    Obs oa, ob, first;
+    a.Reset(42, oa.data());
+    b.Reset(42, ob.data());
+    QVERIFY(Same(oa, ob));
+    first = oa;
+    std::mt19937_64 rng(5);
+    for (int i = 0; i < 30; ++i) {
+      const Act act = RandomAction(rng, 0.3f);
+      const StepResult ra = a.Step(act.data(), oa.data());
+      const StepResult rb = b.Step(act.data(), ob.data());
+      QVERIFY2(Same(oa, ob), qPrintable(QString("step %1").arg(i)));
+      QCOMPARE(ra.reward, rb.reward);
+      QCOMPARE(ra.terminated, rb.terminated);
+      if (ra.terminated || ra.truncated) break;
+    }
+    // a reset leaves nothing of the previous episode behind
+    a.Reset(42, oa.data());
+    QVERIFY(Same(oa, first));
+    // another seed starts elsewhere in the clip
+    b.Reset(43, ob.data());
+    QVERIFY(!Same(oa, ob));
+    QVERIFY(std::abs(a.Simulation().Phase() - b.Simulation().Phase()) > 1e-6);
+    // reference-state initialisation: the start phases of 20 seeds spread over the cycle
+    double lo = 1, hi = 0;
+    for (uint64_t s = 0; s < 20; ++s) {
+      a.Reset(s, oa.data());
+      lo = std::min(lo, a.Simulation().Phase());
+      hi = std::max(hi, a.Simulation().Phase());
+    }
+    QVERIFY2(lo < 0.2 && hi > 0.8, qPrintable(QString("%1 .. %2").arg(lo).arg(hi)));
+    // without RSI every episode starts at phase 0
+    ExoEnvironmentConfig fixed = Config();
+    fixed.reference_start_share = 0;
+    ExoEnvironment c(fixed, test::WalkingGait());
+    c.Reset(7, oa.data());
+    QCOMPARE(c.Simulation().Phase(), 0.0);
+  }
+
+  void observationLayout() {
+    ExoEnvironment env(Config(), test::WalkingGait());
+    Obs o;
+    env.Reset(3, o.data());
+    const Act zero{};
+    for (int step = 0; step < 6; ++step) {
+      if (step > 0) env.Step(zero.data(), o.data());
+      const ExoSimulation& sim = env.Simulation();
+      for (float v : o) QVERIFY(std::isfinite(v));
+      for (std::size_t i = 0; i < kJointCount; ++i) {
+        QCOMPARE(o[i], static_cast<float>(sim.Reference().q[i]));  // q-hat: the reference
+        QCOMPARE(o[30 + i], static_cast<float>(sim.JointAngle(i)));
+        QCOMPARE(o[60 + i], static_cast<float>(0.1 * sim.JointVelocity(i)));
+      }
+      QCOMPARE(o[90], static_cast<float>(sim.PelvisPosition().z()));
+      // heading-frame velocity keeps the speed; vertical velocity as is
+      const Eigen::Vector3d v = sim.PelvisVelocity();
+      QVERIFY(std::abs(std::hypot(o[91], o[92]) - v.head<2>().norm()) < 1e-5);
+      QVERIFY(std::abs(o[93] - v.z()) < 1e-6);
+      for (int k = 0; k < 3; ++k) QCOMPARE(o[94 + k], static_cast<float>(sim.PelvisAngularVelocity()[k]));
+      const Eigen::Vector3d up = sim.PelvisRotation().transpose() * Eigen::Vector3d::UnitZ();
+      for (int k = 0; k < 3; ++k) QVERIFY(std::abs(o[97 + k] - up[k]) < 1e-6);
+      QVERIFY(std::abs(std::sqrt(o[97] * o[97] + o[98] * o[98] + o[99] * o[99]) - 1) < 1e-5);
+      const Eigen::Vector2d zmp_rel = sim.Balance().zmp - sim.PelvisPosition().head<2>();
+      if (zmp_rel.norm() < 0.9) QVERIFY(std::abs(std::hypot(o[100], o[101]) - zmp_rel.norm()) < 1e-5);
+      QVERIFY(std::abs(o[100]) <= 1 && std::abs(o[101]) <= 1);
+      // b: exactly 0 or 1, and the debounced flag
+      QVERIFY(o[104] == 0.0f || o[104] == 1.0f);
+      QCOMPARE(o[104] == 1.0f, sim.Balance().inside);
+      QCOMPARE(o[105], 0.0f);  // no interaction force
+      for (int k = 0; k < 4; ++k) QCOMPARE(o[106 + k], 0.0f);
+      // phase on the unit circle at 2 pi phase
+      QVERIFY(std::abs(o[110] * o[110] + o[111] * o[111] - 1) < 1e-6);
+      const double angle = std::atan2(o[110], o[111]);
+      const double expected = 2 * M_PI * sim.Phase();
+      QVERIFY2(std::abs(std::remainder(angle - expected, 2 * M_PI)) < 1e-5,
+               qPrintable(QString("%1 vs %2").arg(angle).arg(expected)));
+    }
+    // b takes both values: 0 once the walking model loses its balance, 1 in quiet stance
+    bool zero_seen = o[104] == 0.0f;
+    for (int step = 0; step < 200 && !zero_seen; ++step) {
+      const StepResult r = env.Step(zero.data(), o.data());
+      zero_seen = o[104] == 0.0f;
+      if (r.terminated || r.truncated) break;
+    }
+    QVERIFY(zero_seen);
+    ExoEnvironment standing(Config(), test::StandingGait(test::kQuietStanceLean));
+    standing.Reset(3, o.data());
+    for (int step = 0; step < 10; ++step) standing.Step(zero.data(), o.data());
+    QCOMPARE(o[104], 1.0f);
+  }
+
+  void observationCarriesTheInteractionForce_data() {
+    QTest::addColumn<ForceLeg>("leg");
+    QTest::addColumn<double>("f_r");
+    QTest::newRow("right thigh") << ForceLeg::kRightThigh << 120.0;
+    QTest::newRow("left thigh") << ForceLeg::kLeftThigh << -150.0;
+    QTest::newRow("right shank") << ForceLeg::kRightShank << -40.0;
+    QTest::newRow("left shank") << ForceLeg::kLeftShank << -60.0;
+  }
+  void observationCarriesTheInteractionForce() {
+    QFETCH(ForceLeg, leg);
+    QFETCH(double, f_r);
+    ExoEnvironment env(Config(), test::StandingGait(test::kQuietStanceLean));
+    Obs o;
+    env.Reset(1, o.data());
+    const Act zero{};
+    for (int i = 0; i < 10; ++i) env.Step(zero.data(), o.data());
+    ExoSimulation& sim = env.Simulation();
+    sim.Interaction().Start(sim.Data(), leg, f_r);
+    env.Step(zero.data(), o.data());
+    QVERIFY(sim.Interaction().Active());
+    QCOMPARE(o[105], static_cast<float>(sim.Interaction().Magnitude() / 100.0));
+    QVERIFY(o[105] > 0.2f);
+    for (int k = 0; k < 4; ++k) QCOMPARE(o[106 + k], k == static_cast<int>(leg) ? 1.0f : 0.0f);
+  }
+
+  void rewardsByHand() {
+    ExoEnvironment env(Config(2), test::WalkingGait());
+    Obs o;
+    env.Reset(11, o.data());
+    const Act zero{};
+    const StageConfig stage = Stage(2);
+    for (int step = 0; step < 15; ++step) {
+      const double x0 = env.Simulation().PelvisPosition().x();
+      const StepResult r = env.Step(zero.data(), o.data());
+      const ExoSimulation& sim = env.Simulation();
+      double error = 0;
+      for (std::size_t i = 0; i < kJointCount; ++i) error += std::abs(sim.JointAngle(i) - sim.Reference().q[i]);
+      const RewardTerms& t = env.LastRewards();
+      QVERIFY2(std::abs(t.r_h - std::exp(-0.5 * error)) < 1e-12, qPrintable(QString::number(t.r_h)));
+      QVERIFY(t.r_h > 0 && t.r_h <= 1);
+      const double r_f = 0.5 * (sim.PelvisPosition().x() - x0);
+      QVERIFY(std::abs(t.r_f - r_f) < 1e-12);
+      QCOMPARE(t.r_b, (sim.Balance().inside && r_f > 0.005) ? 1.0 : 0.0);
+      QCOMPARE(t.r_s, 1.0);  // no interaction force
+      const double total = 1.75 * t.r_h + 0.7 * t.r_f + 0.325 * t.r_b;  // Table 2, training 2
+      QVERIFY(std::abs(t.Total(stage) - total) < 1e-12);
+      QVERIFY(std::abs(r.reward - total) < 1e-12);
+      if (r.terminated) break;
+    }
+  }
+
+  // r_b = 1 iff b = 1 and r_f > 0.005: the pelvis advanced more than 1 cm in the 20 ms
+  // control step, i.e. faster than 0.5 m/s at 50 Hz
+  void balanceRewardThreshold_data() {
+    QTest::addColumn<double>("advance_m");
+    QTest::addColumn<double>("r_b");
+    QTest::newRow("standing still") << 0.0 << 0.0;
+    QTest::newRow("backward") << -0.02 << 0.0;
+    QTest::newRow("0.98 cm (0.49 m/s)") << 0.0098 << 0.0;
+    QTest::newRow("1.02 cm (0.51 m/s)") << 0.0102 << 1.0;
+    QTest::newRow("2 cm (1 m/s)") << 0.02 << 1.0;
+  }
+  void balanceRewardThreshold() {
+    QFETCH(double, advance_m);
+    QFETCH(double, r_b);
+    QCOMPARE(SimConfig{}.control_dt, 0.02);
+    ExoSimulation sim(SimConfig{}, test::StandingGait(test::kQuietStanceLean));
+    for (int i = 0; i < 25; ++i) sim.Step(test::StandingTargets(test::kQuietStanceLean));
+    QVERIFY(sim.Balance().inside);
+    const double x = sim.PelvisPosition().x();
+    const RewardTerms t = ComputeRewards(sim, x - advance_m);
+    QVERIFY(std::abs(t.r_f - 0.5 * advance_m) < 1e-12);
+    QCOMPARE(t.r_b, r_b);
+  }
+
+  void balanceRewardNeedsB() {
+    // the walking model under position control leaves the support polygon early on
+    ExoSimulation sim(SimConfig{}, test::WalkingGait());
+    JointTargets t;
+    int guard = 0;
+    do {
+      ReferenceTargets(sim.Reference(), &t);
+      sim.Step(t);
+    } while (sim.Balance().inside && ++guard < 100);
+    QVERIFY(!sim.Balance().inside);
+    QCOMPARE(ComputeRewards(sim, sim.PelvisPosition().x() - 0.05).r_b, 0.0);
+  }
+
+  void complianceRewardByHand_data() {
+    QTest::addColumn<ForceLeg>("leg");
+    QTest::addColumn<double>("f_r");
+    QTest::addColumn<double>("f_max");
+    QTest::newRow("thigh below f_min") << ForceLeg::kRightThigh << 5.0 << 300.0;
+    QTest::newRow("thigh 120 N") << ForceLeg::kRightThigh << 120.0 << 300.0;
+    QTest::newRow("thigh 280 N") << ForceLeg::kLeftThigh << 280.0 << 300.0;
+    QTest::newRow("shank 40 N") << ForceLeg::kRightShank << -40.0 << 65.0;
+    QTest::newRow("shank beyond f_max") << ForceLeg::kLeftShank << -300.0 << 65.0;
+  }
+  void complianceRewardByHand() {
+    QFETCH(ForceLeg, leg);
+    QFETCH(double, f_r);
+    QFETCH(double, f_max);
+    ExoSimulation sim(SimConfig{}, test::StandingGait(test::kQuietStanceLean));
+    for (int i = 0; i < 10; ++i) sim.Step(test::StandingTargets(test::kQuietStanceLean));
+    sim.Interaction().Start(sim.Data(), leg, f_r);
+    const double fx = sim.Interaction().Magnitude();
+    QVERIFY2(fx >= std::abs(f_r) - 1e-9 && fx < std::abs(f_r) + 10, qPrintable(QString::number(fx)));
+    QCOMPARE(sim.Interaction().FMax(), f_max);
+    const double expected = fx < 10 ? 1.0 : std::pow(std::max(0.0, (f_max - fx) / f_max), 3);
+    const RewardTerms t = ComputeRewards(sim, sim.PelvisPosition().x());
+    QVERIFY2(std::abs(t.r_s - expected) < 1e-12, qPrintable(QString("%1 vs %2").arg(t.r_s).arg(expected)));
+    if (std::abs(f_r) > f_max) QCOMPARE(t.r_s, 0.0);
+  }
+
+  void stagesFollowTables2And10() {
+    const struct {
+      double w_h, w_f, w_b, w_s, gamma, friction, p_init;
+    } table[4] = {{1.75, 0.75, 0, 0, 0.98, 1.0, 0},
+                  {1.75, 0.7, 0.325, 0, 0.98, 1.0, 0},
+                  {1.75, 0.7, 0.325, 0, 0.99, 1.7, 0},
+                  {0.75, 0.75, 0.5, 0.5, 0.99, 1.7, 0.03}};
+    const long long steps[4] = {665748, 3556328, 2024392, 8844696};
+    for (int n = 1; n <= 4; ++n) {
+      const StageConfig s = Stage(n);
+      const auto& e = table[n - 1];
+      QCOMPARE(s.stage, n);
+      QCOMPARE(s.w_h, e.w_h);
+      QCOMPARE(s.w_f, e.w_f);
+      QCOMPARE(s.w_b, e.w_b);
+      QCOMPARE(s.w_s, e.w_s);
+      QCOMPARE(s.gamma, e.gamma);
+      QCOMPARE(s.friction, e.friction);
+      QCOMPARE(s.force_init_probability, e.p_init);
+      QCOMPARE(s.paper_steps, steps[n - 1]);
+      RewardTerms t;
+      t.r_h = 0.5;
+      t.r_f = 0.01;
+      t.r_b = 1;
+      t.r_s = 0.25;
+      QVERIFY(std::abs(t.Total(s) - (e.w_h * 0.5 + e.w_f * 0.01 + e.w_b + e.w_s * 0.25)) < 1e-12);
+    }
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, Stage(0));
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, Stage(5));
+  }
+
+  void stageSetsTheFloorFriction_data() {
+    QTest::addColumn<int>("stage");
+    QTest::addColumn<double>("friction");
+    QTest::newRow("1") << 1 << 1.0;
+    QTest::newRow("3") << 3 << 1.7;
+    QTest::newRow("4") << 4 << 1.7;
+  }
+  void stageSetsTheFloorFriction() {
+    QFETCH(int, stage);
+    QFETCH(double, friction);
+    ExoEnvironmentConfig c = Config(stage);
+    c.sim.friction = 0.5;  // the stage overrides it
+    ExoEnvironment env(c, test::WalkingGait());
+    const mjModel* m = env.Simulation().Model();
+    QCOMPARE(m->geom_friction[3 * mj_name2id(m, mjOBJ_GEOM, "floor")], friction);
+  }
+
+  void terminatesOnAFall() {
+    ExoEnvironment env(Config(), test::WalkingGait());
+    Obs o;
+    env.Reset(2, o.data());
+    const Act zero{};
+    int steps = 0;
+    StepResult r;
+    do {
+      r = env.Step(zero.data(), o.data());
+      ++steps;
+      QVERIFY(!r.truncated);
+    } while (!r.terminated && steps < 1000);
+    // position control of the reference falls within seconds: terminal, not truncated
+    QVERIFY2(r.terminated, "did not fall in 20 s");
+    QVERIFY(env.Simulation().Fallen());
+    QVERIFY(steps < 250);
+    QVERIFY(std::isfinite(r.reward));
+  }
+
+  void truncatesAtTheEpisodeLength() {
+    ExoEnvironmentConfig c = Config();
+    c.episode_seconds = 0.2;  // 10 control steps
+    ExoEnvironment env(c, test::StandingGait(test::kQuietStanceLean));
+    Obs o;
+    env.Reset(1, o.data());
+    const Act zero{};
+    for (int i = 1; i <= 10; ++i) {
+      const StepResult r = env.Step(zero.data(), o.data());
+      QVERIFY(!r.terminated);
+      QCOMPARE(r.truncated, i == 10);
+    }
+  }
+
+  void nonFiniteActionsCountAsZero() {
+    ExoEnvironment a(Config(), test::WalkingGait()), b(Config(), test::WalkingGait());
+    Obs oa, ob;
+    a.Reset(9, oa.data());
+    b.Reset(9, ob.data());
+    Act zero{}, bad{};
+    bad[3] = std::numeric_limits<float>::quiet_NaN();
+    bad[40] = std::numeric_limits<float>::infinity();
+    for (int i = 0; i < 5; ++i) {
+      a.Step(zero.data(), oa.data());
+      b.Step(bad.data(), ob.data());
+      QVERIFY(Same(oa, ob));
+    }
+  }
+
+  void stageFourStartsInteractionForces() {
+    ExoEnvironment env(Config(4), test::StandingGait(test::kQuietStanceLean));
+    Obs o;
+    env.Reset(21, o.data());
+    const Act zero{};
+    int starts = 0, inactive_steps = 0;
+    bool was_active = false, reduced_r_s = false;
+    for (int i = 0; i < 1000; ++i) {
+      if (!env.Simulation().Interaction().Active()) ++inactive_steps;
+      const StepResult r = env.Step(zero.data(), o.data());
+      const bool active = env.Simulation().Interaction().Active();
+      if (active && !was_active) ++starts;
+      if (env.LastRewards().r_s < 1) reduced_r_s = true;
+      was_active = active;
+      if (r.terminated || r.truncated) {
+        env.Reset(1000 + i, o.data());
+        was_active = false;
+      }
+    }
+    // 3 % per control step without a force: about 0.03 x inactive_steps starts
+    const double expected = 0.03 * inactive_steps;
+    qInfo("stage 4: %d interaction forces over %d force-free steps (expected ~%.0f)", starts, inactive_steps, expected);
+    QVERIFY2(starts > 0.5 * expected && starts < 1.5 * expected, qPrintable(QString::number(starts)));
+    QVERIFY(reduced_r_s);
+  }
+};
+
+QTEST_APPLESS_MAIN(EnvironmentTest)
+#include "environment_test.moc"

@@ -2,7 +2,8 @@
 # "Hardware behind an interface"). QtCore + QtSerialBus only, no Widgets.
 exo_add_library(hw
   sdo_codec.cpp sdo_abort.cpp sdo_client.cpp sdo_server.cpp object_dictionary.cpp
-  emcy.cpp cia402.cpp pdo_mapping.cpp drive_config.cpp sensor_frames.cpp
+  emcy.cpp cia402.cpp pdo_mapping.cpp drive_config.cpp joint_drive_config.cpp
+  sensor_frames.cpp
   canopen_slave.cpp drive_node.cpp sensor_node.cpp
   can_bus.cpp master_setup.cpp canopen_master.cpp master_phases.cpp master_cycle.cpp)
 target_link_libraries(exo_hw PUBLIC Qt6::Core Qt6::SerialBus)

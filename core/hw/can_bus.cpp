@@ -46,9 +46,9 @@ class CanBus::Worker final : public QObject, public CanFrameSink {
       return;
     }
     // error frames (bus-off, error passive) from socketcan; ignored by virtualcan
-    device_->setConfigurationParameter(QCanBusDevice::ErrorFilterKey,
-                                       QVariant::fromValue(QCanBusFrame::FrameErrors(
-                                           QCanBusFrame::AnyError)));
+    device_->setConfigurationParameter(
+        QCanBusDevice::ErrorFilterKey,
+        QVariant::fromValue(QCanBusFrame::FrameErrors(QCanBusFrame::AnyError)));
     connect(device_.get(), &QCanBusDevice::framesReceived, this, &Worker::Receive);
     connect(device_.get(), &QCanBusDevice::errorOccurred, this,
             [this](QCanBusDevice::CanBusError e) { DeviceError(e); });
@@ -58,7 +58,9 @@ class CanBus::Worker final : public QObject, public CanFrameSink {
       Report("cannot connect: " + device_->errorString().toStdString());
       return;
     }
-    if (device_->state() == QCanBusDevice::ConnectedState) StateChanged(device_->state());
+    if (device_->state() == QCanBusDevice::ConnectedState) {
+      StateChanged(device_->state());
+    }
   }
 
   // I/O thread.
@@ -68,15 +70,21 @@ class CanBus::Worker final : public QObject, public CanFrameSink {
     running_ = false;
     if (device_) {
       device_->disconnect(this);
-      if (device_->state() != QCanBusDevice::UnconnectedState) device_->disconnectDevice();
+      if (device_->state() != QCanBusDevice::UnconnectedState) {
+        device_->disconnectDevice();
+      }
       device_.reset();
     }
   }
 
   bool Send(const CanFrame& f) noexcept override {
-    if (!device_ || !running_) return false;
+    if (!device_ || !running_) {
+      return false;
+    }
     QCanBusFrame qf(f.id, QByteArray(reinterpret_cast<const char*>(f.data.data()), f.len));
-    if (f.rtr) qf.setFrameType(QCanBusFrame::RemoteRequestFrame);
+    if (f.rtr) {
+      qf.setFrameType(QCanBusFrame::RemoteRequestFrame);
+    }
     if (!device_->writeFrame(qf)) {
       ++stats_.tx_failed;
       if (!write_failing_) {
@@ -87,7 +95,9 @@ class CanBus::Worker final : public QObject, public CanFrameSink {
       ++stats_.tx_frames;
       write_failing_ = false;
     }
-    if (participants_.size() > 1) local_.push_back({f, sender_});
+    if (participants_.size() > 1) {
+      local_.push_back({f, sender_});
+    }
     return true;
   }
 
@@ -153,20 +163,24 @@ class CanBus::Worker final : public QObject, public CanFrameSink {
 
   void Fault(BusFault fault) {
     const BusTime now = BusClock::now();
-    for (CanParticipant* p : participants_) p->OnBusFault(fault, now);
+    for (CanParticipant* p : participants_) {
+      p->OnBusFault(fault, now);
+    }
   }
 
   void Receive() {
-    if (!running_) return;
+    if (!running_) {
+      return;
+    }
     const BusTime now = BusClock::now();
     while (device_->framesAvailable() > 0) {
       const QCanBusFrame qf = device_->readFrame();
       if (qf.frameType() == QCanBusFrame::ErrorFrame) {
         ++stats_.error_frames;
         const QCanBusFrame::FrameErrors err = qf.error();
-        Fault(err & QCanBusFrame::BusOffError        ? BusFault::kBusOff
-              : err & QCanBusFrame::ControllerError  ? BusFault::kErrorPassive
-                                                     : BusFault::kOther);
+        Fault(err & QCanBusFrame::BusOffError       ? BusFault::kBusOff
+              : err & QCanBusFrame::ControllerError ? BusFault::kErrorPassive
+                                                    : BusFault::kOther);
         continue;
       }
       if (!qf.isValid() || qf.hasExtendedFrameFormat() || qf.hasLocalEcho() ||
@@ -207,7 +221,9 @@ class CanBus::Worker final : public QObject, public CanFrameSink {
     for (std::size_t k = 0; k < local_.size(); ++k) {
       const Local item = local_[k];
       for (std::size_t i = 0; i < participants_.size(); ++i) {
-        if (i == item.sender) continue;
+        if (i == item.sender) {
+          continue;
+        }
         sender_ = i;
         participants_[i]->OnFrame(item.frame, now, *this);
         ++stats_.local_deliveries;
@@ -235,8 +251,8 @@ CanBus::CanBus(CanBusOptions options, std::vector<CanParticipant*> participants)
     throw CanBusError(description_ + ": a QCoreApplication must exist before a CanBus");
   }
   if (!QCanBus::instance()->plugins().contains(QString::fromStdString(options.plugin))) {
-    throw CanBusError(description_ + ": no QCanBus plugin \"" + options.plugin + "\" (have: " +
-                      QCanBus::instance()->plugins().join(", ").toStdString() + ")");
+    throw CanBusError(description_ + ": no QCanBus plugin \"" + options.plugin +
+                      "\" (have: " + QCanBus::instance()->plugins().join(", ").toStdString() + ")");
   }
   const auto timeout = options.connect_timeout;
   thread_ = std::make_unique<QThread>();
@@ -246,13 +262,16 @@ CanBus::CanBus(CanBusOptions options, std::vector<CanParticipant*> participants)
   thread_->start();
   std::promise<std::string> connected;
   std::future<std::string> result = connected.get_future();
-  QMetaObject::invokeMethod(worker_, [this, &connected] { worker_->Open(&connected); },
-                            Qt::BlockingQueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_, [this, &connected] { worker_->Open(&connected); }, Qt::BlockingQueuedConnection);
   std::string error = "did not connect within " + std::to_string(timeout.count()) + " ms";
-  if (result.wait_for(timeout) == std::future_status::ready) error = result.get();
+  if (result.wait_for(timeout) == std::future_status::ready) {
+    error = result.get();
+  }
   if (!error.empty()) {
     // Report() must not touch `connected` after we leave
-    QMetaObject::invokeMethod(worker_, [this] { worker_->Close(); }, Qt::BlockingQueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_, [this] { worker_->Close(); }, Qt::BlockingQueuedConnection);
     thread_->quit();
     thread_->wait();
     delete worker_;
@@ -261,7 +280,8 @@ CanBus::CanBus(CanBusOptions options, std::vector<CanParticipant*> participants)
 }
 
 CanBus::~CanBus() {
-  QMetaObject::invokeMethod(worker_, [this] { worker_->Close(); }, Qt::BlockingQueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_, [this] { worker_->Close(); }, Qt::BlockingQueuedConnection);
   thread_->quit();
   thread_->wait();
   delete worker_;  // its thread has finished

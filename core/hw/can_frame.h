@@ -17,8 +17,8 @@ using BusTime = BusClock::time_point;
 
 /// One classic CAN 2.0A frame (11-bit identifier, up to 8 data bytes). Trivially copyable.
 struct CanFrame {
-  uint32_t id = 0;  ///< 11-bit identifier (the CANopen COB-ID)
-  uint8_t len = 0;  ///< data length code, 0..8
+  uint32_t id = 0;   ///< 11-bit identifier (the CANopen COB-ID)
+  uint8_t len = 0;   ///< data length code, 0..8
   bool rtr = false;  ///< remote transmission request
   std::array<uint8_t, 8> data{};
 
@@ -27,7 +27,9 @@ struct CanFrame {
     CanFrame f;
     f.id = id;
     for (uint8_t b : bytes) {
-      if (f.len == 8) break;
+      if (f.len == 8) {
+        break;
+      }
       f.data[f.len++] = b;
     }
     return f;
@@ -79,7 +81,9 @@ inline void PutU16(uint8_t* p, uint16_t v) {
   p[1] = static_cast<uint8_t>(v >> 8);
 }
 inline void PutU32(uint8_t* p, uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<uint8_t>(v >> (8 * i));
+  for (int i = 0; i < 4; ++i) {
+    p[i] = static_cast<uint8_t>(v >> (8 * i));
+  }
 }
 
 }  // namespace exo::hw

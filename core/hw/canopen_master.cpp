@@ -10,9 +10,9 @@
 namespace exo::hw {
 
 std::string_view MasterPhaseName(MasterPhase p) {
-  constexpr std::string_view kNames[] = {"idle",        "booting",    "configuring",
-                                         "enabling",    "operational", "quick stop",
-                                         "stopping",    "stopped",     "failed"};
+  constexpr std::string_view kNames[] = {"idle",     "booting",     "configuring",
+                                         "enabling", "operational", "quick stop",
+                                         "stopping", "stopped",     "failed"};
   return kNames[static_cast<int>(p)];
 }
 
@@ -65,7 +65,9 @@ void CanOpenMaster::RequestBoot() {
 
 void CanOpenMaster::RequestEnable() {
   Post([this](BusTime now, CanFrameSink&) {
-    if (sync_active_ && phase_ != MasterPhase::kStopping) BeginEnable(now);
+    if (sync_active_ && phase_ != MasterPhase::kStopping) {
+      BeginEnable(now);
+    }
   });
 }
 
@@ -77,7 +79,9 @@ void CanOpenMaster::RequestFaultReset() {
       d.error_code = 0;
     }
     dirty_ = true;
-    if (sync_active_ && phase_ != MasterPhase::kStopping) BeginEnable(now);
+    if (sync_active_ && phase_ != MasterPhase::kStopping) {
+      BeginEnable(now);
+    }
   });
 }
 
@@ -179,7 +183,9 @@ void CanOpenMaster::Event(EventType type, int32_t code, double value, const char
 
 CanOpenMaster::Slave* CanOpenMaster::FindSlave(uint8_t node) {
   for (Slave& s : slaves_) {
-    if (s.node == node) return &s;
+    if (s.node == node) {
+      return &s;
+    }
   }
   return nullptr;
 }
@@ -190,7 +196,9 @@ void CanOpenMaster::Submit(uint8_t node, SdoJob job) {
 }
 
 void CanOpenMaster::StartNextSdo(SdoChannel& ch, BusTime now, CanFrameSink& out) {
-  if (ch.client.Busy() || ch.queue.empty()) return;
+  if (ch.client.Busy() || ch.queue.empty()) {
+    return;
+  }
   SdoJob job = std::move(ch.queue.front());
   ch.queue.pop_front();
   ch.done = std::move(job.done);
@@ -201,10 +209,14 @@ void CanOpenMaster::StartNextSdo(SdoChannel& ch, BusTime now, CanFrameSink& out)
 
 void CanOpenMaster::ServiceSdo(BusTime now, CanFrameSink& out) {
   for (auto& [node, ch] : channels_) {
-    if (auto abort = ch.client.CheckTimeout(now)) out.Send(*abort);
+    if (auto abort = ch.client.CheckTimeout(now)) {
+      out.Send(*abort);
+    }
     if (auto result = ch.client.TakeResult()) {
       auto done = std::move(ch.done);
-      if (done) done(*result);
+      if (done) {
+        done(*result);
+      }
     }
     StartNextSdo(ch, now, out);
   }
@@ -221,7 +233,9 @@ void CanOpenMaster::CancelSdo(const std::string& why) {
       r.subindex = job.step.subindex;
       r.write = job.step.write;
       r.message = "SDO cancelled: " + why;
-      if (job.done) job.done(r);
+      if (job.done) {
+        job.done(r);
+      }
     }
   }
 }
@@ -239,7 +253,9 @@ void CanOpenMaster::OnHeartbeatFrame(Slave& s, NmtState state, BusTime now) {
     } else if (s.present && sync_active_) {
       Event(EventType::kFault, 0, s.node, "%s rebooted unexpectedly", s.label.c_str());
       s.heartbeat.Reset();
-      if (s.drive && drives_[s.index].reached) drives_[s.index].dropped = true;
+      if (s.drive && drives_[s.index].reached) {
+        drives_[s.index].dropped = true;
+      }
     }
     return;
   }
@@ -258,7 +274,9 @@ void CanOpenMaster::OnHeartbeatFrame(Slave& s, NmtState state, BusTime now) {
 
 void CanOpenMaster::CheckHeartbeats(BusTime now) {
   for (Slave& s : slaves_) {
-    if (!s.present || !s.heartbeat.CheckLost(now)) continue;
+    if (!s.present || !s.heartbeat.CheckLost(now)) {
+      continue;
+    }
     Event(EventType::kFault, kEmcyHeartbeat, s.node, "%s heartbeat lost (none for %lld ms)",
           s.label.c_str(), static_cast<long long>(s.heartbeat.timeout().count()));
     dirty_ = true;
@@ -271,12 +289,18 @@ void CanOpenMaster::OnFrame(const CanFrame& frame, BusTime now, CanFrameSink& ou
   switch (cob.function) {
     case CobFunction::kSdoTx: {
       auto it = channels_.find(cob.node);
-      if (it == channels_.end()) return;
+      if (it == channels_.end()) {
+        return;
+      }
       SdoChannel& ch = it->second;
-      if (auto next = ch.client.OnResponse(frame, now)) out.Send(*next);
+      if (auto next = ch.client.OnResponse(frame, now)) {
+        out.Send(*next);
+      }
       if (auto result = ch.client.TakeResult()) {
         auto done = std::move(ch.done);
-        if (done) done(*result);
+        if (done) {
+          done(*result);
+        }
       }
       StartNextSdo(ch, now, out);
       return;
@@ -291,7 +315,9 @@ void CanOpenMaster::OnFrame(const CanFrame& frame, BusTime now, CanFrameSink& ou
     case CobFunction::kEmcy: {
       Slave* s = FindSlave(cob.node);
       const std::optional<EmcyMessage> m = DecodeEmcy(frame);
-      if (s == nullptr || !m) return;
+      if (s == nullptr || !m) {
+        return;
+      }
       if (s->drive) {
         DriveRuntime& d = drives_[s->index];
         d.emcy = m->error_code != kEmcyNoError;
@@ -306,7 +332,9 @@ void CanOpenMaster::OnFrame(const CanFrame& frame, BusTime now, CanFrameSink& ou
     }
     case CobFunction::kTpdo: {
       Slave* s = FindSlave(cob.node);
-      if (s == nullptr || !s->present) return;
+      if (s == nullptr || !s->present) {
+        return;
+      }
       if (s->drive) {
         OnTpdo(drives_[s->index], cob.pdo, frame, now);
       } else {
@@ -325,7 +353,9 @@ void CanOpenMaster::OnBusFault(BusFault fault, BusTime /*now*/) {
   Event(EventType::kFault, static_cast<int32_t>(fault), 0, "CAN bus: %s",
         kNames[static_cast<int>(fault)]);
   if (fault == BusFault::kBusOff || fault == BusFault::kDisconnected) {
-    for (DriveRuntime& d : drives_) d.bus_fault = true;
+    for (DriveRuntime& d : drives_) {
+      d.bus_fault = true;
+    }
   }
   dirty_ = true;
 }
@@ -337,7 +367,9 @@ void CanOpenMaster::Poll(BusTime now, CanFrameSink& out) {
     std::lock_guard lock(inbox_mutex_);
     inbox.swap(inbox_);
   }
-  for (auto& fn : inbox) fn(now, out);
+  for (auto& fn : inbox) {
+    fn(now, out);
+  }
   if (quick_stop_request_.exchange(false) &&
       (phase_ == MasterPhase::kEnabling || phase_ == MasterPhase::kOperational)) {
     SetPhase(MasterPhase::kQuickStop);
@@ -346,7 +378,9 @@ void CanOpenMaster::Poll(BusTime now, CanFrameSink& out) {
   if (started_ && now >= next_heartbeat_) {
     out.Send(HeartbeatFrame(config_.bus.master_node_id, NmtState::kOperational));
     next_heartbeat_ += config_.bus.master_heartbeat;
-    if (next_heartbeat_ < now) next_heartbeat_ = now + config_.bus.master_heartbeat;
+    if (next_heartbeat_ < now) {
+      next_heartbeat_ = now + config_.bus.master_heartbeat;
+    }
   }
   CheckHeartbeats(now);
   ServiceSdo(now, out);
@@ -354,9 +388,13 @@ void CanOpenMaster::Poll(BusTime now, CanFrameSink& out) {
   if (sync_active_ && now >= next_sync_) {
     RunCycle(now, out);
     next_sync_ += config_.bus.sync_period;
-    if (now - next_sync_ > 5 * config_.bus.sync_period) next_sync_ = now + config_.bus.sync_period;
+    if (now - next_sync_ > 5 * config_.bus.sync_period) {
+      next_sync_ = now + config_.bus.sync_period;
+    }
   }
-  if (dirty_) Publish(now);
+  if (dirty_) {
+    Publish(now);
+  }
 }
 
 }  // namespace exo::hw

@@ -49,7 +49,15 @@ namespace exo::hw {
 
 /// Lifecycle of the master.
 enum class MasterPhase : uint8_t {
-  kIdle, kBooting, kConfiguring, kEnabling, kOperational, kQuickStop, kStopping, kStopped, kFailed
+  kIdle,
+  kBooting,
+  kConfiguring,
+  kEnabling,
+  kOperational,
+  kQuickStop,
+  kStopping,
+  kStopped,
+  kFailed
 };
 std::string_view MasterPhaseName(MasterPhase p);
 
@@ -81,18 +89,22 @@ struct DriveActual {
 /// Snapshot for the control loop, indexed by ExoJoint.
 struct JointActuals {
   std::array<DriveActual, kExoJointCount> drive{};
-  double time_s = 0;       ///< master time of the last update
+  double time_s = 0;  ///< master time of the last update
   uint64_t sync_count = 0;
   MasterPhase phase = MasterPhase::kIdle;
   bool AllEnabled() const {
     for (const DriveActual& d : drive) {
-      if (d.state != Cia402State::kOperationEnabled) return false;
+      if (d.state != Cia402State::kOperationEnabled) {
+        return false;
+      }
     }
     return true;
   }
   uint32_t AnyFlags() const {
     uint32_t f = 0;
-    for (const DriveActual& d : drive) f |= d.flags;
+    for (const DriveActual& d : drive) {
+      f |= d.flags;
+    }
     return f;
   }
 };
@@ -168,7 +180,7 @@ class CanOpenMaster final : public CanParticipant {
   struct Slave {
     uint8_t node = 0;
     bool drive = false;
-    int index = 0;  // ExoJoint, or index into config_.sensors
+    int index = 0;      // ExoJoint, or index into config_.sensors
     std::string label;  // "right_hip (node 1)"
     HeartbeatConsumer heartbeat;
     bool booted = false;

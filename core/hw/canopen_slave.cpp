@@ -42,8 +42,8 @@ void CanOpenSlave::AddCommunicationObjects(ObjectDictionary& od, const SlaveIden
       od.AddNumber(comm, 2, T::kU8, A::kReadWrite, rx ? 255 : 1);  // RPDO async, TPDO every SYNC
       od.AddNumber(map, 0, T::kU8, A::kReadWrite, used ? defaults[p].count : 0, false, 0, 8);
       for (int e = 0; e < PdoMap::kMaxEntries; ++e) {
-        const uint32_t v = used && e < defaults[p].count
-                               ? EncodeMappingEntry(defaults[p].entries[e]) : 0;
+        const uint32_t v =
+            used && e < defaults[p].count ? EncodeMappingEntry(defaults[p].entries[e]) : 0;
         od.AddNumber(map, static_cast<uint8_t>(e + 1), T::kU32, A::kReadWrite, v);
       }
     }
@@ -64,7 +64,9 @@ uint32_t CanOpenSlave::CheckWrite(const OdEntry& e, int64_t v) const {
     const int64_t cob = od_.Get(e.index, 1);
     const bool valid_now = (cob & kCobInvalid) == 0;
     if (e.subindex == 1) {
-      if ((v & 0x1FFFF800) != 0) return sdo::kAbortValueRange;  // 29-bit ids not supported
+      if ((v & 0x1FFFF800) != 0) {
+        return sdo::kAbortValueRange;  // 29-bit ids not supported
+      }
       // CiA 301: a valid PDO's COB-ID may only be made invalid, not changed
       if (valid_now && (v & kCobInvalid) == 0 && (v & 0x7FF) != (cob & 0x7FF)) {
         return sdo::kAbortValueRange;
@@ -76,10 +78,14 @@ uint32_t CanOpenSlave::CheckWrite(const OdEntry& e, int64_t v) const {
     }
     return 0;
   }
-  if (!rx_map && !tx_map) return 0;
+  if (!rx_map && !tx_map) {
+    return 0;
+  }
   const uint16_t comm = static_cast<uint16_t>(e.index - (rx_map ? kRpdoMap : kTpdoMap) +
                                               (rx_map ? kRpdoComm : kTpdoComm));
-  if ((od_.Get(comm, 1) & kCobInvalid) == 0) return sdo::kAbortDeviceState;  // PDO still valid
+  if ((od_.Get(comm, 1) & kCobInvalid) == 0) {
+    return sdo::kAbortDeviceState;  // PDO still valid
+  }
   if (e.subindex == 0) {
     int bits = 0;
     for (int i = 1; i <= v; ++i) {
@@ -88,17 +94,23 @@ uint32_t CanOpenSlave::CheckWrite(const OdEntry& e, int64_t v) const {
     }
     return bits > 64 ? sdo::kAbortPdoLength : 0;
   }
-  if (od_.Get(e.index, 0) != 0) return sdo::kAbortDeviceState;  // sub 0 must be 0 first
+  if (od_.Get(e.index, 0) != 0) {
+    return sdo::kAbortDeviceState;  // sub 0 must be 0 first
+  }
   const PdoEntry m = DecodeMappingEntry(static_cast<uint32_t>(v));
   const OdEntry* target = od_.Find(m.index, m.subindex);
-  if (target == nullptr) return sdo::kAbortNoObject;
+  if (target == nullptr) {
+    return sdo::kAbortNoObject;
+  }
   if (!target->pdo_mappable || OdTypeSize(target->type) * 8 != m.bits) {
     return sdo::kAbortNotMappable;
   }
   const bool readable = target->access != OdAccess::kWriteOnly;
-  const bool writable = target->access == OdAccess::kReadWrite ||
-                        target->access == OdAccess::kWriteOnly;
-  if (rx_map ? !writable : !readable) return sdo::kAbortNotMappable;
+  const bool writable =
+      target->access == OdAccess::kReadWrite || target->access == OdAccess::kWriteOnly;
+  if (rx_map ? !writable : !readable) {
+    return sdo::kAbortNotMappable;
+  }
   return 0;
 }
 
@@ -112,7 +124,9 @@ PdoMap CanOpenSlave::MapOf(uint16_t mapping_index) const {
 }
 
 void CanOpenSlave::Emit(const CanFrame& f, CanFrameSink& out) {
-  if (!silent_) out.Send(f);
+  if (!silent_) {
+    out.Send(f);
+  }
 }
 
 void CanOpenSlave::Boot(BusTime now, CanFrameSink& out) {
@@ -138,13 +152,23 @@ void CanOpenSlave::ApplyRpdo(int pdo, const PendingRpdo& values) {
 
 SlaveFrameEffect CanOpenSlave::OnFrame(const CanFrame& f, BusTime now, CanFrameSink& out) {
   SlaveFrameEffect effect;
-  if (silent_) return effect;
+  if (silent_) {
+    return effect;
+  }
   if (const auto nmt = DecodeNmt(f)) {
-    if (!Addresses(*nmt, node_)) return effect;
+    if (!Addresses(*nmt, node_)) {
+      return effect;
+    }
     switch (nmt->command) {
-      case NmtCommand::kStart: nmt_ = NmtState::kOperational; break;
-      case NmtCommand::kStop: nmt_ = NmtState::kStopped; break;
-      case NmtCommand::kEnterPreOperational: nmt_ = NmtState::kPreOperational; break;
+      case NmtCommand::kStart:
+        nmt_ = NmtState::kOperational;
+        break;
+      case NmtCommand::kStop:
+        nmt_ = NmtState::kStopped;
+        break;
+      case NmtCommand::kEnterPreOperational:
+        nmt_ = NmtState::kPreOperational;
+        break;
       case NmtCommand::kResetNode:
         od_.RestoreDefaults(0x0000, 0xFFFF);
         effect.reset_application = true;
@@ -168,10 +192,14 @@ SlaveFrameEffect CanOpenSlave::OnFrame(const CanFrame& f, BusTime now, CanFrameS
     }
     return effect;
   }
-  if (nmt_ == NmtState::kStopped) return effect;
+  if (nmt_ == NmtState::kStopped) {
+    return effect;
+  }
   if (cob.function == CobFunction::kSdoRx && cob.node == node_) {
     const uint64_t writes = od_.write_count();
-    if (auto reply = sdo_.OnRequest(f, now)) Emit(*reply, out);
+    if (auto reply = sdo_.OnRequest(f, now)) {
+      Emit(*reply, out);
+    }
     if (od_.write_count() != writes) {
       // a changed heartbeat parameter takes effect at once
       if (od_.Get(0x1017, 0) != heartbeat_ms_) {
@@ -186,7 +214,9 @@ SlaveFrameEffect CanOpenSlave::OnFrame(const CanFrame& f, BusTime now, CanFrameS
     }
     return effect;
   }
-  if (nmt_ != NmtState::kOperational) return effect;
+  if (nmt_ != NmtState::kOperational) {
+    return effect;
+  }
   if (f.id == kCobSync && f.len <= 1) {
     for (int p = 0; p < 4; ++p) {
       if (pending_[p].valid) {
@@ -200,7 +230,9 @@ SlaveFrameEffect CanOpenSlave::OnFrame(const CanFrame& f, BusTime now, CanFrameS
   }
   for (int p = 0; p < 4; ++p) {
     const int64_t cob_id = od_.Get(static_cast<uint16_t>(kRpdoComm + p), 1);
-    if ((cob_id & kCobInvalid) != 0 || (cob_id & 0x7FF) != static_cast<int64_t>(f.id)) continue;
+    if ((cob_id & kCobInvalid) != 0 || (cob_id & 0x7FF) != static_cast<int64_t>(f.id)) {
+      continue;
+    }
     const PdoMap map = MapOf(static_cast<uint16_t>(kRpdoMap + p));
     std::array<uint64_t, PdoMap::kMaxEntries> raw{};
     if (!UnpackPdo(map, f.data.data(), f.len, raw.data())) {
@@ -209,7 +241,9 @@ SlaveFrameEffect CanOpenSlave::OnFrame(const CanFrame& f, BusTime now, CanFrameS
     }
     PendingRpdo values;
     values.valid = true;
-    for (int i = 0; i < map.count; ++i) values.values[i] = SignExtend(raw[i], map.entries[i].bits);
+    for (int i = 0; i < map.count; ++i) {
+      values.values[i] = SignExtend(raw[i], map.entries[i].bits);
+    }
     if (IsSyncType(od_.Get(static_cast<uint16_t>(kRpdoComm + p), 2))) {
       pending_[p] = values;  // applied at the next SYNC
     } else {
@@ -222,16 +256,24 @@ SlaveFrameEffect CanOpenSlave::OnFrame(const CanFrame& f, BusTime now, CanFrameS
 }
 
 void CanOpenSlave::SendSyncTpdos(CanFrameSink& out) {
-  if (nmt_ != NmtState::kOperational) return;
+  if (nmt_ != NmtState::kOperational) {
+    return;
+  }
   for (int p = 0; p < 4; ++p) {
     const auto comm = static_cast<uint16_t>(kTpdoComm + p);
     const int64_t cob_id = od_.Get(comm, 1);
-    if ((cob_id & kCobInvalid) != 0) continue;
+    if ((cob_id & kCobInvalid) != 0) {
+      continue;
+    }
     const int64_t type = od_.Get(comm, 2);
-    if (type < 1 || type > 240 || ++sync_counter_[p] < type) continue;
+    if (type < 1 || type > 240 || ++sync_counter_[p] < type) {
+      continue;
+    }
     sync_counter_[p] = 0;
     const PdoMap map = MapOf(static_cast<uint16_t>(kTpdoMap + p));
-    if (map.count == 0) continue;
+    if (map.count == 0) {
+      continue;
+    }
     std::array<int64_t, PdoMap::kMaxEntries> values{};
     for (int i = 0; i < map.count; ++i) {
       values[i] = od_.Get(map.entries[i].index, map.entries[i].subindex);
@@ -246,17 +288,25 @@ void CanOpenSlave::SendSyncTpdos(CanFrameSink& out) {
 void CanOpenSlave::Poll(BusTime now, CanFrameSink& out) {
   if (heartbeat_ms_ > 0 && now >= next_heartbeat_) {
     next_heartbeat_ += std::chrono::milliseconds(heartbeat_ms_);
-    if (next_heartbeat_ < now) next_heartbeat_ = now + std::chrono::milliseconds(heartbeat_ms_);
-    if (!heartbeat_muted_) Emit(HeartbeatFrame(node_, nmt_), out);
+    if (next_heartbeat_ < now) {
+      next_heartbeat_ = now + std::chrono::milliseconds(heartbeat_ms_);
+    }
+    if (!heartbeat_muted_) {
+      Emit(HeartbeatFrame(node_, nmt_), out);
+    }
   }
   if (consumer_armed_ && now >= consumer_deadline_) {
     consumer_armed_ = false;  // re-armed by the next heartbeat
     consumer_lost_ = true;
     consumer_timeout_event_ = true;
     SendEmcy(kEmcyHeartbeat, kErrCommunication, out);
-    if (nmt_ == NmtState::kOperational) nmt_ = NmtState::kPreOperational;  // 0x1029:1 = 0
+    if (nmt_ == NmtState::kOperational) {
+      nmt_ = NmtState::kPreOperational;  // 0x1029:1 = 0
+    }
   }
-  if (auto abort = sdo_.CheckTimeout(now)) Emit(*abort, out);
+  if (auto abort = sdo_.CheckTimeout(now)) {
+    Emit(*abort, out);
+  }
 }
 
 void CanOpenSlave::SendEmcy(uint16_t error_code, uint8_t error_register, CanFrameSink& out) {

@@ -34,9 +34,9 @@ struct SlaveIdentity {
   uint32_t device_type = 0;  ///< 0x1000
   std::string device_name;   ///< 0x1008 (longer than 4 bytes: read by segmented SDO)
   std::string software_version = "exobalance-sim 1";  ///< 0x100A
-  uint32_t vendor_id = 0x00000E60;  ///< 0x1018:1 (placeholder vendor)
-  uint32_t product_code = 0;        ///< 0x1018:2
-  std::vector<PdoMap> default_rpdo;  ///< RPDO1.. maps, enabled at boot
+  uint32_t vendor_id = 0x00000E60;                    ///< 0x1018:1 (placeholder vendor)
+  uint32_t product_code = 0;                          ///< 0x1018:2
+  std::vector<PdoMap> default_rpdo;                   ///< RPDO1.. maps, enabled at boot
   std::vector<PdoMap> default_tpdo;  ///< TPDO1.. maps, enabled at boot (transmission type 1)
 };
 

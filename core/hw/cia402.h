@@ -9,8 +9,15 @@
 namespace exo::hw {
 
 enum class Cia402State : uint8_t {
-  kNotReadyToSwitchOn, kSwitchOnDisabled, kReadyToSwitchOn, kSwitchedOn, kOperationEnabled,
-  kQuickStopActive, kFaultReactionActive, kFault, kUnknown
+  kNotReadyToSwitchOn,
+  kSwitchOnDisabled,
+  kReadyToSwitchOn,
+  kSwitchedOn,
+  kOperationEnabled,
+  kQuickStopActive,
+  kFaultReactionActive,
+  kFault,
+  kUnknown
 };
 
 /// "Not ready to switch on", "Switch on disabled", ... "Fault".
@@ -18,10 +25,17 @@ std::string_view Cia402StateName(Cia402State s);
 
 /// Statusword bits.
 enum StatuswordBits : uint16_t {
-  kSwReadyToSwitchOn = 1u << 0, kSwSwitchedOn = 1u << 1, kSwOperationEnabled = 1u << 2,
-  kSwFault = 1u << 3, kSwVoltageEnabled = 1u << 4, kSwQuickStop = 1u << 5,
-  kSwSwitchOnDisabled = 1u << 6, kSwWarning = 1u << 7, kSwRemote = 1u << 9,
-  kSwTargetReached = 1u << 10, kSwInternalLimit = 1u << 11,
+  kSwReadyToSwitchOn = 1u << 0,
+  kSwSwitchedOn = 1u << 1,
+  kSwOperationEnabled = 1u << 2,
+  kSwFault = 1u << 3,
+  kSwVoltageEnabled = 1u << 4,
+  kSwQuickStop = 1u << 5,
+  kSwSwitchOnDisabled = 1u << 6,
+  kSwWarning = 1u << 7,
+  kSwRemote = 1u << 9,
+  kSwTargetReached = 1u << 10,
+  kSwInternalLimit = 1u << 11,
   kSwTargetIgnored = 1u << 12,  ///< CSP: drive does not follow the target
   kSwFollowingError = 1u << 13,
 };
@@ -34,8 +48,14 @@ uint16_t StatuswordOf(Cia402State s);
 
 /// Controlword commands.
 enum class Cia402Command : uint8_t {
-  kShutdown, kSwitchOn, kEnableOperation, kDisableVoltage, kQuickStop, kDisableOperation,
-  kFaultReset, kNone
+  kShutdown,
+  kSwitchOn,
+  kEnableOperation,
+  kDisableVoltage,
+  kQuickStop,
+  kDisableOperation,
+  kFaultReset,
+  kNone
 };
 /// Controlword value of a command (fault reset: bit 7, a rising edge is needed).
 uint16_t ControlwordOf(Cia402Command c);

@@ -15,7 +15,16 @@ inline constexpr uint32_t kCobTime = 0x100;
 
 /// CANopen service of a COB-ID.
 enum class CobFunction : uint8_t {
-  kNmt, kSync, kEmcy, kTime, kTpdo, kRpdo, kSdoTx, kSdoRx, kHeartbeat, kUnknown
+  kNmt,
+  kSync,
+  kEmcy,
+  kTime,
+  kTpdo,
+  kRpdo,
+  kSdoTx,
+  kSdoRx,
+  kHeartbeat,
+  kUnknown
 };
 
 constexpr uint32_t EmcyCobId(uint8_t node) { return 0x080u + node; }
@@ -39,23 +48,44 @@ struct CobInfo {
 
 /// Decodes a COB-ID of the predefined connection set.
 constexpr CobInfo DecodeCobId(uint32_t id) {
-  if (id > 0x7FF) return {};
+  if (id > 0x7FF) {
+    return {};
+  }
   const uint32_t fn = id & 0x780u;
   const auto node = static_cast<uint8_t>(id & 0x7Fu);
-  if (id == kCobNmt) return {CobFunction::kNmt, 0, -1};
-  if (id == kCobSync) return {CobFunction::kSync, 0, -1};
-  if (id == kCobTime) return {CobFunction::kTime, 0, -1};
-  if (node == 0) return {};
+  if (id == kCobNmt) {
+    return {CobFunction::kNmt, 0, -1};
+  }
+  if (id == kCobSync) {
+    return {CobFunction::kSync, 0, -1};
+  }
+  if (id == kCobTime) {
+    return {CobFunction::kTime, 0, -1};
+  }
+  if (node == 0) {
+    return {};
+  }
   switch (fn) {
-    case 0x080: return {CobFunction::kEmcy, node, -1};
-    case 0x180: case 0x280: case 0x380: case 0x480:
+    case 0x080:
+      return {CobFunction::kEmcy, node, -1};
+    case 0x180:
+    case 0x280:
+    case 0x380:
+    case 0x480:
       return {CobFunction::kTpdo, node, static_cast<int>((fn - 0x180u) / 0x100u)};
-    case 0x200: case 0x300: case 0x400: case 0x500:
+    case 0x200:
+    case 0x300:
+    case 0x400:
+    case 0x500:
       return {CobFunction::kRpdo, node, static_cast<int>((fn - 0x200u) / 0x100u)};
-    case 0x580: return {CobFunction::kSdoTx, node, -1};
-    case 0x600: return {CobFunction::kSdoRx, node, -1};
-    case 0x700: return {CobFunction::kHeartbeat, node, -1};
-    default: return {};
+    case 0x580:
+      return {CobFunction::kSdoTx, node, -1};
+    case 0x600:
+      return {CobFunction::kSdoRx, node, -1};
+    case 0x700:
+      return {CobFunction::kHeartbeat, node, -1};
+    default:
+      return {};
   }
 }
 

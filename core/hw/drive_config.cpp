@@ -10,91 +10,13 @@
 #include <set>
 
 #include "core/hw/drive_objects.h"
+#include "core/hw/json_fields.h"
 
 namespace exo::hw {
 namespace {
 
-std::string Show(const QJsonValue& v) {
-  if (v.isUndefined()) return "(missing)";
-  if (v.isString()) return "\"" + v.toString().toStdString() + "\"";
-  if (v.isDouble()) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v.toDouble());
-    return buf;
-  }
-  QJsonDocument d = v.isArray() ? QJsonDocument(v.toArray()) : QJsonDocument(v.toObject());
-  if (v.isBool()) return v.toBool() ? "true" : "false";
-  if (v.isNull()) return "null";
-  return d.toJson(QJsonDocument::Compact).left(60).toStdString();
-}
-
-// reads fields of one JSON object; every error names the file and the field path
-class Fields {
- public:
-  Fields(const QJsonObject& o, std::string path, const std::string& file)
-      : o_(o), path_(std::move(path)), file_(file) {}
-
-  [[noreturn]] void Fail(const std::string& key, const QJsonValue& v,
-                         const std::string& expected) const {
-    throw HwConfigError(file_ + ": " + Name(key) + " = " + Show(v) + ": expected " + expected);
-  }
-  std::string Name(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
-  QJsonValue Get(const std::string& key) const { return o_.value(QString::fromStdString(key)); }
-  bool Has(const std::string& key) const { return o_.contains(QString::fromStdString(key)); }
-
-  double Number(const std::string& key, double lo, double hi, std::string range = "") const {
-    const QJsonValue v = Get(key);
-    if (!v.isDouble() || !std::isfinite(v.toDouble()) || v.toDouble() < lo || v.toDouble() > hi) {
-      if (range.empty()) range = "a number in [" + Num(lo) + ", " + Num(hi) + "]";
-      Fail(key, v, range);
-    }
-    return v.toDouble();
-  }
-  double Number(const std::string& key, double lo, double hi, double fallback) const {
-    return Has(key) ? Number(key, lo, hi) : fallback;
-  }
-  int64_t Integer(const std::string& key, int64_t lo, int64_t hi) const {
-    const QJsonValue v = Get(key);
-    const double d = v.toDouble();
-    if (!v.isDouble() || d != std::floor(d) || d < double(lo) || d > double(hi)) {
-      Fail(key, v, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    }
-    return static_cast<int64_t>(d);
-  }
-  int64_t Integer(const std::string& key, int64_t lo, int64_t hi, int64_t fallback) const {
-    return Has(key) ? Integer(key, lo, hi) : fallback;
-  }
-  std::string String(const std::string& key) const {
-    const QJsonValue v = Get(key);
-    if (!v.isString() || v.toString().isEmpty()) Fail(key, v, "a non-empty string");
-    return v.toString().toStdString();
-  }
-  std::string String(const std::string& key, const std::string& fallback) const {
-    return Has(key) ? String(key) : fallback;
-  }
-  QJsonArray Array(const std::string& key) const {
-    const QJsonValue v = Get(key);
-    if (!v.isArray()) Fail(key, v, "an array");
-    return v.toArray();
-  }
-  QJsonObject Object(const std::string& key) const {
-    const QJsonValue v = Get(key);
-    if (!v.isObject()) Fail(key, v, "an object");
-    return v.toObject();
-  }
-  static std::string Num(double d) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", d);
-    return buf;
-  }
-
- private:
-  QJsonObject o_;
-  std::string path_;
-  const std::string& file_;
-};
+using json::Fields;
+using json::Show;
 
 std::chrono::milliseconds Ms(const Fields& f, const std::string& key, int lo, int hi,
                              std::chrono::milliseconds fallback) {
@@ -111,9 +33,9 @@ BusSettings ParseBus(const Fields& f) {
   b.consumer_timeout = Ms(f, "consumer_timeout_ms", 20, 300, b.consumer_timeout);
   const auto slowest = std::max(b.master_heartbeat, b.drive_heartbeat);
   if (b.consumer_timeout < slowest + slowest / 2) {
-    f.Fail("consumer_timeout_ms", f.Get("consumer_timeout_ms"),
-           "at least 1.5 x the slower heartbeat period (" + std::to_string(slowest.count()) +
-               " ms)");
+    f.Fail(
+        "consumer_timeout_ms", f.Get("consumer_timeout_ms"),
+        "at least 1.5 x the slower heartbeat period (" + std::to_string(slowest.count()) + " ms)");
   }
   b.sync_period = std::chrono::microseconds(
       std::llround(1000.0 * f.Number("sync_period_ms", 1.0, 100.0, 20.0)));
@@ -127,7 +49,9 @@ std::vector<PdoMap> ParsePdoList(const Fields& f, const std::string& key, bool r
                                  const std::string& file) {
   std::vector<PdoMap> maps;
   const QJsonArray pdos = f.Array(key);
-  if (pdos.size() < 1 || pdos.size() > 4) f.Fail(key, f.Get(key), "1 to 4 PDOs");
+  if (pdos.size() < 1 || pdos.size() > 4) {
+    f.Fail(key, f.Get(key), "1 to 4 PDOs");
+  }
   for (qsizetype p = 0; p < pdos.size(); ++p) {
     const std::string where = f.Name(key) + "[" + std::to_string(p) + "]";
     if (!pdos[p].isArray() || pdos[p].toArray().isEmpty()) {
@@ -156,7 +80,9 @@ std::vector<PdoMap> ParsePdoList(const Fields& f, const std::string& key, bool r
 
 bool Maps(const std::vector<PdoMap>& maps, uint16_t index) {
   for (const PdoMap& m : maps) {
-    if (m.Find(index) >= 0) return true;
+    if (m.Find(index) >= 0) {
+      return true;
+    }
   }
   return false;
 }
@@ -168,12 +94,14 @@ DriveProfile ParseProfile(const std::string& name, const Fields& f, const std::s
   p.tpdo = ParsePdoList(f, "tpdo", false, file);
   for (uint16_t required : {kObjControlword, kObjTargetPosition}) {
     if (!Maps(p.rpdo, required)) {
-      f.Fail("rpdo", f.Get("rpdo"), "PDOs that map " + std::string(FindDriveObject(required, 0)->name));
+      f.Fail("rpdo", f.Get("rpdo"),
+             "PDOs that map " + std::string(FindDriveObject(required, 0)->name));
     }
   }
   for (uint16_t required : {kObjStatusword, kObjPositionActual}) {
     if (!Maps(p.tpdo, required)) {
-      f.Fail("tpdo", f.Get("tpdo"), "PDOs that map " + std::string(FindDriveObject(required, 0)->name));
+      f.Fail("tpdo", f.Get("tpdo"),
+             "PDOs that map " + std::string(FindDriveObject(required, 0)->name));
     }
   }
   return p;
@@ -189,13 +117,17 @@ JointDriveConfig ParseDrive(const Fields& f) {
       found = true;
     }
   }
-  if (!found) f.Fail("joint", f.Get("joint"), "right_hip, left_hip, right_knee or left_knee");
+  if (!found) {
+    f.Fail("joint", f.Get("joint"), "right_hip, left_hip, right_knee or left_knee");
+  }
   d.node_id = static_cast<uint8_t>(f.Integer("node_id", 1, 127));
   d.profile = f.String("profile");
   d.encoder_counts_per_rev = static_cast<double>(f.Integer("encoder_counts_per_rev", 4, 1 << 24));
   d.gear_ratio = f.Number("gear_ratio", 1.0, 1000.0);
   d.sign = static_cast<int>(f.Integer("sign", -1, 1));
-  if (d.sign == 0) f.Fail("sign", f.Get("sign"), "+1 or -1");
+  if (d.sign == 0) {
+    f.Fail("sign", f.Get("sign"), "+1 or -1");
+  }
   d.zero_offset_counts = static_cast<int32_t>(
       f.Integer("zero_offset_counts", -(int64_t{1} << 30), int64_t{1} << 30, 0));
   d.position_min_rad = f.Number("position_min_rad", -3.2, 3.2);
@@ -223,9 +155,13 @@ SensorNodeConfig ParseSensor(const Fields& f, const std::string& file) {
   s.location = f.String("location");
   if (kind == "insole") {
     s.kind = SensorKind::kInsole;
-    if (s.location == "right_foot") s.slot = 0;
-    else if (s.location == "left_foot") s.slot = 1;
-    else f.Fail("location", f.Get("location"), "right_foot or left_foot");
+    if (s.location == "right_foot") {
+      s.slot = 0;
+    } else if (s.location == "left_foot") {
+      s.slot = 1;
+    } else {
+      f.Fail("location", f.Get("location"), "right_foot or left_foot");
+    }
     s.cells = static_cast<int>(f.Integer("cells", 4, 8));
     const QJsonArray pos = f.Array("cell_positions_m");
     if (pos.size() != s.cells) {
@@ -237,7 +173,8 @@ SensorNodeConfig ParseSensor(const Fields& f, const std::string& file) {
       if (xy.size() != 2 || !xy[0].isDouble() || !xy[1].isDouble() ||
           std::abs(xy[0].toDouble()) > 0.4 || std::abs(xy[1].toDouble()) > 0.2) {
         throw HwConfigError(file + ": " + f.Name("cell_positions_m") + "[" + std::to_string(i) +
-                            "] = " + Show(pos[i]) + ": expected [x, y] in m, |x| <= 0.4, |y| <= 0.2");
+                            "] = " + Show(pos[i]) +
+                            ": expected [x, y] in m, |x| <= 0.4, |y| <= 0.2");
       }
       s.cell_positions_m.push_back({xy[0].toDouble(), xy[1].toDouble()});
     }
@@ -247,7 +184,9 @@ SensorNodeConfig ParseSensor(const Fields& f, const std::string& file) {
                                            "left_shank"};
     s.slot = -1;
     for (int i = 0; i < 4; ++i) {
-      if (s.location == kSlots[i]) s.slot = i;
+      if (s.location == kSlots[i]) {
+        s.slot = i;
+      }
     }
     if (s.slot < 0) {
       f.Fail("location", f.Get("location"), "right_thigh, left_thigh, right_shank or left_shank");
@@ -260,44 +199,11 @@ SensorNodeConfig ParseSensor(const Fields& f, const std::string& file) {
 
 }  // namespace
 
-double JointDriveConfig::CountsPerRad() const {
-  return encoder_counts_per_rev * gear_ratio / (2.0 * std::numbers::pi);
-}
-
-int32_t JointDriveConfig::PositionToCounts(double q_rad) const {
-  const double c = zero_offset_counts + sign * q_rad * CountsPerRad();
-  constexpr double kMax = std::numeric_limits<int32_t>::max();
-  constexpr double kMin = std::numeric_limits<int32_t>::min();
-  return static_cast<int32_t>(std::llround(std::clamp(c, kMin, kMax)));
-}
-
-double JointDriveConfig::CountsToPosition(int32_t counts) const {
-  return sign * (static_cast<double>(counts) - zero_offset_counts) / CountsPerRad();
-}
-
-int32_t JointDriveConfig::VelocityToCounts(double v) const {
-  const double c = sign * v * CountsPerRad();
-  constexpr double kMax = std::numeric_limits<int32_t>::max();
-  return static_cast<int32_t>(std::llround(std::clamp(c, -kMax, kMax)));
-}
-
-double JointDriveConfig::CountsToVelocity(int32_t c) const {
-  return sign * static_cast<double>(c) / CountsPerRad();
-}
-
-double JointDriveConfig::TorqueFromPerMille(int16_t per_mille) const {
-  return sign * per_mille / 1000.0 * rated_torque_nm * gear_ratio;
-}
-
-std::array<int32_t, 2> JointDriveConfig::LimitCounts() const {
-  const int32_t a = PositionToCounts(position_min_rad);
-  const int32_t b = PositionToCounts(position_max_rad);
-  return {std::min(a, b), std::max(a, b)};
-}
-
 const DriveProfile& HwConfig::ProfileOf(const JointDriveConfig& drive) const {
   for (const DriveProfile& p : profiles) {
-    if (p.name == drive.profile) return p;
+    if (p.name == drive.profile) {
+      return p;
+    }
   }
   throw HwConfigError(source + ": no profile \"" + drive.profile + "\"");
 }
@@ -307,8 +213,8 @@ PdoEntry ParsePdoEntry(std::string_view text, const std::string& where) {
   unsigned index = 0, sub = 0, bits = 0;
   char tail = 0;
   const std::string s(text);
-  if (std::sscanf(s.c_str(), "0x%4x:%2x/%u%c", &index, &sub, &bits, &tail) != 3 ||
-      bits == 0 || bits > 64) {
+  if (std::sscanf(s.c_str(), "0x%4x:%2x/%u%c", &index, &sub, &bits, &tail) != 3 || bits == 0 ||
+      bits > 64) {
     throw HwConfigError(where + " = \"" + s + "\": expected \"0xIIII:SS/BITS\"");
   }
   return PdoEntry{static_cast<uint16_t>(index), static_cast<uint8_t>(sub),
@@ -334,10 +240,11 @@ HwConfig ParseHwConfig(std::string_view json, const std::string& source) {
   const QJsonObject profiles = root.Object("profiles");
   for (auto it = profiles.begin(); it != profiles.end(); ++it) {
     const std::string name = it.key().toStdString();
-    if (!it.value().isObject()) root.Fail("profiles." + name, it.value(), "an object");
-    cfg.profiles.push_back(
-        ParseProfile(name, Fields(it.value().toObject(), "profiles." + name, cfg.source),
-                     cfg.source));
+    if (!it.value().isObject()) {
+      root.Fail("profiles." + name, it.value(), "an object");
+    }
+    cfg.profiles.push_back(ParseProfile(
+        name, Fields(it.value().toObject(), "profiles." + name, cfg.source), cfg.source));
   }
 
   const QJsonArray drives = root.Array("drives");
@@ -348,18 +255,26 @@ HwConfig ParseHwConfig(std::string_view json, const std::string& source) {
   std::array<bool, kExoJointCount> seen{};
   for (qsizetype i = 0; i < drives.size(); ++i) {
     const std::string path = "drives[" + std::to_string(i) + "]";
-    if (!drives[i].isObject()) root.Fail(path, drives[i], "an object");
+    if (!drives[i].isObject()) {
+      root.Fail(path, drives[i], "an object");
+    }
     const Fields f(drives[i].toObject(), path, cfg.source);
     JointDriveConfig d = ParseDrive(f);
     const auto j = static_cast<std::size_t>(d.joint);
-    if (seen[j]) f.Fail("joint", f.Get("joint"), "each joint exactly once");
+    if (seen[j]) {
+      f.Fail("joint", f.Get("joint"), "each joint exactly once");
+    }
     seen[j] = true;
     if (!node_ids.insert(d.node_id).second) {
       f.Fail("node_id", f.Get("node_id"), "a node id not used by the master or another node");
     }
     bool profile_found = false;
-    for (const DriveProfile& p : cfg.profiles) profile_found |= p.name == d.profile;
-    if (!profile_found) f.Fail("profile", f.Get("profile"), "the name of an entry of \"profiles\"");
+    for (const DriveProfile& p : cfg.profiles) {
+      profile_found |= p.name == d.profile;
+    }
+    if (!profile_found) {
+      f.Fail("profile", f.Get("profile"), "the name of an entry of \"profiles\"");
+    }
     cfg.drives[j] = d;
   }
 
@@ -368,7 +283,9 @@ HwConfig ParseHwConfig(std::string_view json, const std::string& source) {
     std::set<std::pair<int, int>> used_locations;
     for (qsizetype i = 0; i < sensors.size(); ++i) {
       const std::string path = "sensors[" + std::to_string(i) + "]";
-      if (!sensors[i].isObject()) root.Fail(path, sensors[i], "an object");
+      if (!sensors[i].isObject()) {
+        root.Fail(path, sensors[i], "an object");
+      }
       const Fields f(sensors[i].toObject(), path, cfg.source);
       SensorNodeConfig s = ParseSensor(f, cfg.source);
       if (!node_ids.insert(s.node_id).second) {

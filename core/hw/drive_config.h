@@ -34,8 +34,8 @@ struct BusSettings {
   std::chrono::milliseconds consumer_timeout{250};  ///< both directions, <= 300 ms
   std::chrono::microseconds sync_period{20000};     ///< SYNC = control period
   std::chrono::milliseconds sdo_timeout{200};
-  std::chrono::milliseconds boot_timeout{3000};     ///< wait for boot-up messages
-  std::chrono::milliseconds enable_timeout{2000};   ///< CiA 402 enable sequence
+  std::chrono::milliseconds boot_timeout{3000};    ///< wait for boot-up messages
+  std::chrono::milliseconds enable_timeout{2000};  ///< CiA 402 enable sequence
 };
 
 /// PDO maps of a kind of drive ("profiles" object): RPDO1.. and TPDO1.. (at most 4 each).
@@ -57,8 +57,9 @@ struct JointDriveConfig {
   double position_min_rad = 0;        ///< model convention (core/gait/joints.h)
   double position_max_rad = 0;
   double velocity_limit_rad_s = 0;
-  double rated_torque_nm = 0;         ///< motor rated torque (0x6077 is per mille of it)
-  int16_t abort_connection_option = 3;  ///< 0x6007: 0 none, 1 fault, 2 disable voltage, 3 quick stop
+  double rated_torque_nm = 0;  ///< motor rated torque (0x6077 is per mille of it)
+  int16_t abort_connection_option =
+      3;  ///< 0x6007: 0 none, 1 fault, 2 disable voltage, 3 quick stop
 
   std::string_view key() const { return kExoJointKeys[static_cast<std::size_t>(joint)]; }
   /// Position counts per joint radian (counts/rev x gear / 2 pi).

@@ -16,7 +16,9 @@ constexpr std::string_view kFaultNames[] = {"heartbeat-loss", "emcy", "bus-off",
 double Clamp(double v, double limit) { return std::clamp(v, -limit, limit); }
 
 // moves v towards 0 by at most dv
-double Decelerate(double v, double dv) { return v > 0 ? std::max(0.0, v - dv) : std::min(0.0, v + dv); }
+double Decelerate(double v, double dv) {
+  return v > 0 ? std::max(0.0, v - dv) : std::min(0.0, v + dv);
+}
 
 }  // namespace
 
@@ -24,7 +26,9 @@ std::string_view DriveFaultName(DriveFault f) { return kFaultNames[static_cast<i
 
 std::optional<DriveFault> ParseDriveFault(std::string_view name) {
   for (int i = 0; i < 4; ++i) {
-    if (kFaultNames[i] == name) return static_cast<DriveFault>(i);
+    if (kFaultNames[i] == name) {
+      return static_cast<DriveFault>(i);
+    }
   }
   return std::nullopt;
 }
@@ -81,11 +85,11 @@ ObjectDictionary DriveNode::MakeDictionary(const DriveNodeParams& params) {
   od.AddNumber(kObjSoftwareLimits, 2, T::kI32, A::kReadWrite, 0);
   od.AddNumber(kObjMaxProfileVelocity, 0, T::kU32, A::kReadWrite, 0);
   od.AddNumber(kObjQuickStopDecel, 0, T::kU32, A::kReadWrite,
-                static_cast<int64_t>(params.max_accel_counts_s2));
+               static_cast<int64_t>(params.max_accel_counts_s2));
   od.AddNumber(kObjVelocityOffset, 0, T::kI32, A::kReadWrite, 0, true);
   od.AddNumber(kObjTorqueOffset, 0, T::kI16, A::kReadWrite, 0, true);
   od.AddNumber(kObjMaxAcceleration, 0, T::kU32, A::kReadWrite,
-                static_cast<int64_t>(params.max_accel_counts_s2));
+               static_cast<int64_t>(params.max_accel_counts_s2));
   od.AddNumber(kObjFollowingError, 0, T::kI32, A::kReadOnly, 0, true);
   od.AddNumber(kObjTargetVelocity, 0, T::kI32, A::kReadWrite, 0, true);
   od.SaveDefaults();
@@ -95,7 +99,9 @@ ObjectDictionary DriveNode::MakeDictionary(const DriveNodeParams& params) {
 void DriveNode::ResetApplication() {
   state_ = Cia402State::kNotReadyToSwitchOn;
   prev_cw_ = 0;
-  if (!started_) position_ = params_.initial_position_counts;  // the motor does not move on reset
+  if (!started_) {
+    position_ = params_.initial_position_counts;  // the motor does not move on reset
+  }
   velocity_ = 0;
   accel_ = 0;
   target_ = position_;
@@ -114,10 +120,14 @@ void DriveNode::OnStart(BusTime now, CanFrameSink& out) {
 
 void DriveNode::EnterFault(uint16_t error_code, uint8_t error_register, CanFrameSink& out,
                            bool send_emcy) {
-  if (state_ == Cia402State::kFault || state_ == Cia402State::kFaultReactionActive) return;
+  if (state_ == Cia402State::kFault || state_ == Cia402State::kFaultReactionActive) {
+    return;
+  }
   state_ = Cia402State::kFaultReactionActive;
   od_.Set(kObjErrorCode, 0, error_code);
-  if (send_emcy) slave_.SendEmcy(error_code, error_register, out);
+  if (send_emcy) {
+    slave_.SendEmcy(error_code, error_register, out);
+  }
 }
 
 void DriveNode::Apply(DriveFault fault, CanFrameSink& out) {
@@ -126,9 +136,15 @@ void DriveNode::Apply(DriveFault fault, CanFrameSink& out) {
       heartbeat_muted_ = true;
       slave_.SetHeartbeatMuted(true);
       break;
-    case DriveFault::kBusOff: slave_.SetSilent(true); break;
-    case DriveFault::kStuckJoint: stuck_ = true; break;
-    case DriveFault::kEmcy: EnterFault(kEmcyOverCurrent, kErrCurrent, out); break;
+    case DriveFault::kBusOff:
+      slave_.SetSilent(true);
+      break;
+    case DriveFault::kStuckJoint:
+      stuck_ = true;
+      break;
+    case DriveFault::kEmcy:
+      EnterFault(kEmcyOverCurrent, kErrCurrent, out);
+      break;
   }
 }
 
@@ -157,8 +173,8 @@ void DriveNode::ApplyAbortConnection(CanFrameSink& out) {
 void DriveNode::ProcessControlword(CanFrameSink& out) {
   const auto cw = static_cast<uint16_t>(od_.Get(kObjControlword, 0));
   const Cia402State before = state_;
-  state_ = ApplyControlword(state_, cw, prev_cw_,
-                            static_cast<int16_t>(od_.Get(kObjQuickStopOption, 0)));
+  state_ =
+      ApplyControlword(state_, cw, prev_cw_, static_cast<int16_t>(od_.Get(kObjQuickStopOption, 0)));
   prev_cw_ = cw;
   if (before == Cia402State::kFault && state_ == Cia402State::kSwitchOnDisabled) {
     od_.Set(kObjErrorCode, 0, 0);
@@ -174,19 +190,25 @@ void DriveNode::OnSync() {
   // CSP: the target latched at SYNC is followed until the next one
   double target = static_cast<double>(od_.Get(kObjTargetPosition, 0));
   const int64_t lo = od_.Get(kObjSoftwareLimits, 1), hi = od_.Get(kObjSoftwareLimits, 2);
-  if (lo < hi) target = std::clamp(target, double(lo), double(hi));
+  if (lo < hi) {
+    target = std::clamp(target, double(lo), double(hi));
+  }
   target_ = target;
-  target_velocity_ = static_cast<double>(od_.Get(kObjTargetVelocity, 0) +
-                                         od_.Get(kObjVelocityOffset, 0));
+  target_velocity_ =
+      static_cast<double>(od_.Get(kObjTargetVelocity, 0) + od_.Get(kObjVelocityOffset, 0));
 }
 
 void DriveNode::OnFrame(const CanFrame& frame, BusTime now, CanFrameSink& out) {
   const uint64_t writes = od_.write_count();
   const SlaveFrameEffect effect = slave_.OnFrame(frame, now, out);
-  if (effect.reset_application) ResetApplication();
+  if (effect.reset_application) {
+    ResetApplication();
+  }
   // the controlword is a command: it acts when written (SDO, or an RPDO applied at SYNC),
   // so a stale enable in the dictionary cannot undo an abort-connection reaction
-  if (od_.write_count() != writes || effect.rpdo_applied) ProcessControlword(out);
+  if (od_.write_count() != writes || effect.rpdo_applied) {
+    ProcessControlword(out);
+  }
   if (effect.sync) {
     OnSync();
     UpdateObjects();
@@ -227,10 +249,14 @@ void DriveNode::Integrate(double dt) {
     }
     default:
       velocity_ *= std::exp(-dt / 0.05);  // power stage off: the joint coasts to rest
-      if (std::abs(velocity_) < 1.0) velocity_ = 0;
+      if (std::abs(velocity_) < 1.0) {
+        velocity_ = 0;
+      }
       break;
   }
-  if (stuck_) velocity_ = 0;
+  if (stuck_) {
+    velocity_ = 0;
+  }
   position_ += velocity_ * dt;
   accel_ = (velocity_ - v_before) / dt;
 }
@@ -240,8 +266,12 @@ void DriveNode::UpdateObjects() {
   const double error = target_ - position_;
   uint16_t sw = StatuswordOf(state_) | kSwRemote;
   if (state_ == Cia402State::kOperationEnabled && csp) {
-    if (!stuck_) sw |= kSwTargetIgnored;  // CSP bit 12: drive follows the command value
-    if (std::abs(error) > params_.following_window_counts) sw |= kSwFollowingError;
+    if (!stuck_) {
+      sw |= kSwTargetIgnored;  // CSP bit 12: drive follows the command value
+    }
+    if (std::abs(error) > params_.following_window_counts) {
+      sw |= kSwFollowingError;
+    }
   }
   if (std::abs(error) < params_.following_window_counts / 10 && velocity_ == 0) {
     sw |= kSwTargetReached;
@@ -256,7 +286,9 @@ void DriveNode::UpdateObjects() {
 }
 
 void DriveNode::Poll(BusTime now, CanFrameSink& out) {
-  if (!started_) return;
+  if (!started_) {
+    return;
+  }
   if (clear_requested_.exchange(false)) {
     heartbeat_muted_ = false;
     slave_.SetHeartbeatMuted(false);
@@ -276,12 +308,18 @@ void DriveNode::Poll(BusTime now, CanFrameSink& out) {
   }
   if (const uint32_t req = requested_faults_.exchange(0); req != 0) {
     for (int f = 0; f < 4; ++f) {
-      if (req & (1u << f)) Apply(static_cast<DriveFault>(f), out);
+      if (req & (1u << f)) {
+        Apply(static_cast<DriveFault>(f), out);
+      }
     }
   }
-  if (state_ == Cia402State::kNotReadyToSwitchOn) state_ = Cia402State::kSwitchOnDisabled;  // 1
+  if (state_ == Cia402State::kNotReadyToSwitchOn) {
+    state_ = Cia402State::kSwitchOnDisabled;  // 1
+  }
   slave_.Poll(now, out);
-  if (slave_.TakeConsumerTimeout()) ApplyAbortConnection(out);
+  if (slave_.TakeConsumerTimeout()) {
+    ApplyAbortConnection(out);
+  }
 
   double dt = std::chrono::duration<double>(now - last_poll_).count();
   last_poll_ = now;
@@ -331,8 +369,6 @@ void DriveNode::ScheduleFault(DriveFault fault, std::chrono::milliseconds after)
   scheduled_.emplace_back(fault, after);
 }
 
-void DriveNode::ClearInjectedFaults() {
-  clear_requested_ = true;
-}
+void DriveNode::ClearInjectedFaults() { clear_requested_ = true; }
 
 }  // namespace exo::hw

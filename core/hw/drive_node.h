@@ -42,7 +42,7 @@ struct DriveNodeParams {
   uint8_t node_id = 1;
   std::string device_name = "ExoBalance simulated drive";  ///< 0x1008
   int32_t initial_position_counts = 0;
-  double natural_frequency_hz = 8.0;     ///< position loop bandwidth
+  double natural_frequency_hz = 8.0;  ///< position loop bandwidth
   double damping = 1.0;
   double max_velocity_counts_s = 1.0e6;  ///< hardware limit (0x607F lowers it)
   double max_accel_counts_s2 = 2.0e7;
@@ -64,9 +64,9 @@ struct DriveNodeStatus {
   int32_t velocity_counts_s = 0;
   int32_t target_counts = 0;  ///< target latched at the last SYNC
   int16_t torque_per_mille = 0;
-  uint16_t error_code = 0;    ///< 0x603F
+  uint16_t error_code = 0;  ///< 0x603F
   uint64_t sync_count = 0;
-  int abort_reactions = 0;    ///< times the 0x6007 reaction was applied
+  int abort_reactions = 0;  ///< times the 0x6007 reaction was applied
   bool master_lost = false;
   bool heartbeat_muted = false;
   bool silent = false;
@@ -113,7 +113,7 @@ class DriveNode final : public CanParticipant {
   double position_ = 0;  // counts
   double velocity_ = 0;  // counts/s
   double accel_ = 0;
-  double target_ = 0;    // latched at SYNC
+  double target_ = 0;  // latched at SYNC
   double target_velocity_ = 0;
   bool stuck_ = false;
   bool heartbeat_muted_ = false;

@@ -14,8 +14,12 @@ namespace exo::hw {
 
 /// Error register bits (object 0x1001).
 enum ErrorRegisterBits : uint8_t {
-  kErrGeneric = 1u << 0, kErrCurrent = 1u << 1, kErrVoltage = 1u << 2,
-  kErrTemperature = 1u << 3, kErrCommunication = 1u << 4, kErrDeviceProfile = 1u << 5,
+  kErrGeneric = 1u << 0,
+  kErrCurrent = 1u << 1,
+  kErrVoltage = 1u << 2,
+  kErrTemperature = 1u << 3,
+  kErrCommunication = 1u << 4,
+  kErrDeviceProfile = 1u << 5,
   kErrManufacturer = 1u << 7,
 };
 

@@ -31,7 +31,9 @@ class HeartbeatConsumer {
   }
   /// True once when the heartbeat becomes overdue.
   bool CheckLost(BusTime now) {
-    if (!seen_ || lost_ || now - last_ <= timeout_) return false;
+    if (!seen_ || lost_ || now - last_ <= timeout_) {
+      return false;
+    }
     lost_ = true;
     return true;
   }

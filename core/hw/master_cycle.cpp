@@ -25,24 +25,31 @@ Cia402State CanOpenMaster::TargetStateOf(const DriveRuntime& d) const {
 void CanOpenMaster::UpdateDriveState(DriveRuntime& d, uint16_t statusword) {
   d.statusword = statusword;
   const Cia402State next = DecodeStatusword(statusword);
-  if (next == d.state) return;
+  if (next == d.state) {
+    return;
+  }
   const Cia402State before = d.state;
   d.state = next;
   dirty_ = true;
-  if (next == Cia402State::kOperationEnabled) d.reached = true;
+  if (next == Cia402State::kOperationEnabled) {
+    d.reached = true;
+  }
   if (next == Cia402State::kFault || next == Cia402State::kFaultReactionActive) {
     if (before != Cia402State::kFaultReactionActive) {
       Event(EventType::kFault, d.error_code, d.slave->node, "%s: %s", d.slave->label.c_str(),
             std::string(Cia402StateName(next)).c_str());
     }
   }
-  if (d.state != Cia402State::kFault) d.reset_fault = false;
+  if (d.state != Cia402State::kFault) {
+    d.reset_fault = false;
+  }
   const MasterPhase p = phase_.load();
   if (before == Cia402State::kOperationEnabled && d.reached && !d.dropped &&
       (p == MasterPhase::kOperational || p == MasterPhase::kEnabling)) {
     d.dropped = true;  // not re-enabled without RequestEnable
-    Event(EventType::kFault, d.error_code, d.slave->node, "%s dropped out of Operation enabled (%s)",
-          d.slave->label.c_str(), std::string(Cia402StateName(next)).c_str());
+    Event(EventType::kFault, d.error_code, d.slave->node,
+          "%s dropped out of Operation enabled (%s)", d.slave->label.c_str(),
+          std::string(Cia402StateName(next)).c_str());
   }
 }
 
@@ -59,7 +66,9 @@ void CanOpenMaster::RunCycle(BusTime /*now*/, CanFrameSink& out) {
   last_command_seq_ = cmd.seq;
   for (std::size_t j = 0; j < kExoJointCount; ++j) {
     DriveRuntime& d = drives_[j];
-    if (!d.slave->present) continue;
+    if (!d.slave->present) {
+      continue;
+    }
     d.controlword = ControlwordToward(d.state, TargetStateOf(d), d.controlword, d.reset_fault);
     const bool enabled = d.state == Cia402State::kOperationEnabled;
     d.target_velocity = 0;
@@ -81,11 +90,19 @@ void CanOpenMaster::RunCycle(BusTime /*now*/, CanFrameSink& out) {
       std::array<int64_t, PdoMap::kMaxEntries> values{};
       for (int i = 0; i < map.count; ++i) {
         switch (map.entries[i].index) {
-          case kObjControlword: values[i] = d.controlword; break;
-          case kObjTargetPosition: values[i] = d.target; break;
+          case kObjControlword:
+            values[i] = d.controlword;
+            break;
+          case kObjTargetPosition:
+            values[i] = d.target;
+            break;
           case kObjTargetVelocity:
-          case kObjVelocityOffset: values[i] = d.target_velocity; break;
-          default: values[i] = 0; break;
+          case kObjVelocityOffset:
+            values[i] = d.target_velocity;
+            break;
+          default:
+            values[i] = 0;
+            break;
         }
       }
       CanFrame f;
@@ -98,23 +115,40 @@ void CanOpenMaster::RunCycle(BusTime /*now*/, CanFrameSink& out) {
 }
 
 void CanOpenMaster::OnTpdo(DriveRuntime& d, int pdo, const CanFrame& frame, BusTime now) {
-  if (pdo < 0 || pdo >= static_cast<int>(d.profile->tpdo.size())) return;
+  if (pdo < 0 || pdo >= static_cast<int>(d.profile->tpdo.size())) {
+    return;
+  }
   const PdoMap& map = d.profile->tpdo[static_cast<std::size_t>(pdo)];
   std::array<uint64_t, PdoMap::kMaxEntries> raw{};
-  if (!UnpackPdo(map, frame.data.data(), frame.len, raw.data())) return;
+  if (!UnpackPdo(map, frame.data.data(), frame.len, raw.data())) {
+    return;
+  }
   for (int i = 0; i < map.count; ++i) {
     const DriveObject* obj = FindDriveObject(map.entries[i].index, map.entries[i].subindex);
-    if (obj == nullptr) continue;
+    if (obj == nullptr) {
+      continue;
+    }
     const int64_t v = obj->is_signed ? SignExtend(raw[i], obj->bits) : static_cast<int64_t>(raw[i]);
     switch (obj->index) {
-      case kObjStatusword: UpdateDriveState(d, static_cast<uint16_t>(v)); break;
-      case kObjPositionActual: d.position = static_cast<int32_t>(v); break;
-      case kObjVelocityActual: d.velocity = static_cast<int32_t>(v); break;
-      case kObjTorqueActual: d.torque = static_cast<int16_t>(v); break;
-      case kObjErrorCode:
-        if (v != 0) d.error_code = static_cast<uint16_t>(v);
+      case kObjStatusword:
+        UpdateDriveState(d, static_cast<uint16_t>(v));
         break;
-      default: break;
+      case kObjPositionActual:
+        d.position = static_cast<int32_t>(v);
+        break;
+      case kObjVelocityActual:
+        d.velocity = static_cast<int32_t>(v);
+        break;
+      case kObjTorqueActual:
+        d.torque = static_cast<int16_t>(v);
+        break;
+      case kObjErrorCode:
+        if (v != 0) {
+          d.error_code = static_cast<uint16_t>(v);
+        }
+        break;
+      default:
+        break;
     }
   }
   d.last_tpdo = now;
@@ -159,16 +193,30 @@ void CanOpenMaster::Publish(BusTime now) {
     o.statusword = d.statusword;
     o.error_code = d.error_code;
     uint32_t f = 0;
-    if (d.slave->heartbeat.lost()) f |= kDriveHeartbeatLost;
+    if (d.slave->heartbeat.lost()) {
+      f |= kDriveHeartbeatLost;
+    }
     if (d.state == Cia402State::kFault || d.state == Cia402State::kFaultReactionActive) {
       f |= kDriveFault;
     }
-    if (d.emcy) f |= kDriveEmcy;
-    if (d.statusword & kSwFollowingError) f |= kDriveFollowingError;
-    if (d.clamped) f |= kDriveTargetClamped;
-    if (sync_active_ && sync_count_ > 3 && now - d.last_tpdo > stale_after) f |= kDriveStale;
-    if (d.state != Cia402State::kOperationEnabled) f |= kDriveNotEnabled;
-    if (d.bus_fault) f |= kDriveBusFault;
+    if (d.emcy) {
+      f |= kDriveEmcy;
+    }
+    if (d.statusword & kSwFollowingError) {
+      f |= kDriveFollowingError;
+    }
+    if (d.clamped) {
+      f |= kDriveTargetClamped;
+    }
+    if (sync_active_ && sync_count_ > 3 && now - d.last_tpdo > stale_after) {
+      f |= kDriveStale;
+    }
+    if (d.state != Cia402State::kOperationEnabled) {
+      f |= kDriveNotEnabled;
+    }
+    if (d.bus_fault) {
+      f |= kDriveBusFault;
+    }
     o.flags = f;
   }
   std::lock_guard lock(snapshot_mutex_);

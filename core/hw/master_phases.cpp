@@ -24,7 +24,9 @@ void CanOpenMaster::StartBoot(BusTime now, CanFrameSink& out) {
     d.controlword = 0;
   }
   sensors_work_ = SensorActuals{};
-  for (const Slave& s : slaves_) out.Send(NmtFrame(NmtCommand::kResetCommunication, s.node));
+  for (const Slave& s : slaves_) {
+    out.Send(NmtFrame(NmtCommand::kResetCommunication, s.node));
+  }
   deadline_ = now + config_.bus.boot_timeout;
   SetPhase(MasterPhase::kBooting);
   Event(EventType::kInfo, 0, static_cast<double>(slaves_.size()),
@@ -32,7 +34,9 @@ void CanOpenMaster::StartBoot(BusTime now, CanFrameSink& out) {
 }
 
 void CanOpenMaster::OnSetupResult(Slave& s, SetupTag tag, const SdoResult& r) {
-  if (phase_ != MasterPhase::kConfiguring) return;
+  if (phase_ != MasterPhase::kConfiguring) {
+    return;
+  }
   --s.pending;
   if (!r.ok) {
     Event(EventType::kFault, static_cast<int32_t>(r.abort_code), s.node, "%s setup: %s",
@@ -60,10 +64,14 @@ void CanOpenMaster::OnSetupResult(Slave& s, SetupTag tag, const SdoResult& r) {
       Event(EventType::kInfo, 0, s.node, "%s: \"%s\"", s.label.c_str(), r.AsString().c_str());
       break;
     case SetupTag::kPositionActual:
-      if (d != nullptr) d->position = d->target = static_cast<int32_t>(r.AsSigned());
+      if (d != nullptr) {
+        d->position = d->target = static_cast<int32_t>(r.AsSigned());
+      }
       break;
     case SetupTag::kStatusword:
-      if (d != nullptr) UpdateDriveState(*d, static_cast<uint16_t>(r.AsUnsigned()));
+      if (d != nullptr) {
+        UpdateDriveState(*d, static_cast<uint16_t>(r.AsUnsigned()));
+      }
       break;
     case SetupTag::kNone:
       break;
@@ -73,7 +81,9 @@ void CanOpenMaster::OnSetupResult(Slave& s, SetupTag tag, const SdoResult& r) {
 void CanOpenMaster::StartConfiguring() {
   SetPhase(MasterPhase::kConfiguring);
   for (Slave& s : slaves_) {
-    if (!s.present) continue;
+    if (!s.present) {
+      continue;
+    }
     const std::vector<SetupStep> steps =
         s.drive ? DriveSetupSteps(config_.drives[s.index], *drives_[s.index].profile, config_.bus)
                 : SensorSetupSteps(config_.sensors[s.index], config_.bus);
@@ -81,13 +91,16 @@ void CanOpenMaster::StartConfiguring() {
     for (const SetupStep& step : steps) {
       Slave* sp = &s;
       const SetupTag tag = step.tag;
-      Submit(s.node, SdoJob{step, [this, sp, tag](const SdoResult& r) { OnSetupResult(*sp, tag, r); }});
+      Submit(s.node,
+             SdoJob{step, [this, sp, tag](const SdoResult& r) { OnSetupResult(*sp, tag, r); }});
     }
   }
 }
 
 void CanOpenMaster::BeginEnable(BusTime now) {
-  for (DriveRuntime& d : drives_) d.reached = d.dropped = false;
+  for (DriveRuntime& d : drives_) {
+    d.reached = d.dropped = false;
+  }
   {
     std::lock_guard lock(command_mutex_);
     seq_at_enable_ = command_.seq;
@@ -102,13 +115,19 @@ void CanOpenMaster::StepPhase(BusTime now, CanFrameSink& out) {
       bool drives_up = true, all_up = true;
       for (const Slave& s : slaves_) {
         all_up &= s.booted;
-        if (s.drive) drives_up &= s.booted;
+        if (s.drive) {
+          drives_up &= s.booted;
+        }
       }
-      if (!all_up && now < deadline_) return;
+      if (!all_up && now < deadline_) {
+        return;
+      }
       std::string missing;
       for (Slave& s : slaves_) {
         s.present = s.booted;
-        if (!s.booted) missing += (missing.empty() ? "" : ", ") + s.label;
+        if (!s.booted) {
+          missing += (missing.empty() ? "" : ", ") + s.label;
+        }
       }
       if (!drives_up) {
         Event(EventType::kFault, 0, 0, "CAN boot: no boot-up from %s", missing.c_str());
@@ -123,10 +142,14 @@ void CanOpenMaster::StepPhase(BusTime now, CanFrameSink& out) {
     }
     case MasterPhase::kConfiguring: {
       for (const Slave& s : slaves_) {
-        if (s.present && s.pending > 0) return;
+        if (s.present && s.pending > 0) {
+          return;
+        }
       }
       for (const Slave& s : slaves_) {
-        if (s.present) out.Send(NmtFrame(NmtCommand::kStart, s.node));
+        if (s.present) {
+          out.Send(NmtFrame(NmtCommand::kStart, s.node));
+        }
       }
       sync_active_ = true;
       next_sync_ = now;
@@ -135,13 +158,17 @@ void CanOpenMaster::StepPhase(BusTime now, CanFrameSink& out) {
     }
     case MasterPhase::kEnabling: {
       bool all = true;
-      for (const DriveRuntime& d : drives_) all &= d.state == Cia402State::kOperationEnabled;
+      for (const DriveRuntime& d : drives_) {
+        all &= d.state == Cia402State::kOperationEnabled;
+      }
       if (all) {
         SetPhase(MasterPhase::kOperational);
         Event(EventType::kInfo, 0, 0, "all drives in Operation enabled (CSP)");
       } else if (now >= deadline_) {
         for (const DriveRuntime& d : drives_) {
-          if (d.state == Cia402State::kOperationEnabled) continue;
+          if (d.state == Cia402State::kOperationEnabled) {
+            continue;
+          }
           Event(EventType::kFault, d.error_code, d.slave->node,
                 "%s did not reach Operation enabled (%s)", d.slave->label.c_str(),
                 std::string(Cia402StateName(d.state)).c_str());
@@ -159,10 +186,14 @@ void CanOpenMaster::StepPhase(BusTime now, CanFrameSink& out) {
                      d.state != Cia402State::kSwitchedOn &&
                      d.state != Cia402State::kReadyToSwitchOn;
         }
-        if (!all_off && now < deadline_) return;
+        if (!all_off && now < deadline_) {
+          return;
+        }
         releasing_ = true;
         for (Slave& s : slaves_) {
-          if (!s.present) continue;
+          if (!s.present) {
+            continue;
+          }
           for (const SetupStep& step : DriveReleaseSteps()) {
             ++s.pending;
             Slave* sp = &s;
@@ -172,10 +203,14 @@ void CanOpenMaster::StepPhase(BusTime now, CanFrameSink& out) {
         return;
       }
       for (const Slave& s : slaves_) {
-        if (s.present && s.pending > 0) return;
+        if (s.present && s.pending > 0) {
+          return;
+        }
       }
       for (const Slave& s : slaves_) {
-        if (s.present) out.Send(NmtFrame(NmtCommand::kEnterPreOperational, s.node));
+        if (s.present) {
+          out.Send(NmtFrame(NmtCommand::kEnterPreOperational, s.node));
+        }
       }
       sync_active_ = false;
       SetPhase(MasterPhase::kStopped);

@@ -18,8 +18,8 @@ SetupStep Read(uint16_t index, uint8_t sub, SetupTag tag) {
 
 void AddCommunication(std::vector<SetupStep>& s, const BusSettings& bus) {
   s.push_back(Write(0x1017, 0, static_cast<uint64_t>(bus.drive_heartbeat.count()), 2));
-  const uint32_t consumer = (uint32_t{bus.master_node_id} << 16) |
-                            static_cast<uint32_t>(bus.consumer_timeout.count());
+  const uint32_t consumer =
+      (uint32_t{bus.master_node_id} << 16) | static_cast<uint32_t>(bus.consumer_timeout.count());
   s.push_back(Write(0x1016, 1, consumer, 4));
 }
 
@@ -29,10 +29,13 @@ void AddPdos(std::vector<SetupStep>& s, uint8_t node, const std::vector<PdoMap>&
     const auto map = static_cast<uint16_t>((rx ? 0x1600 : 0x1A00) + p);
     const uint32_t cob = rx ? RpdoCobId(p, node) : TpdoCobId(p, node);
     s.push_back(Write(comm, 1, cob | kCobInvalid, 4));  // disable before remapping
-    if (p >= static_cast<int>(maps.size())) continue;   // unused PDOs stay disabled
+    if (p >= static_cast<int>(maps.size())) {
+      continue;  // unused PDOs stay disabled
+    }
     s.push_back(Write(map, 0, 0, 1));
     for (int e = 0; e < maps[p].count; ++e) {
-      s.push_back(Write(map, static_cast<uint8_t>(e + 1), EncodeMappingEntry(maps[p].entries[e]), 4));
+      s.push_back(
+          Write(map, static_cast<uint8_t>(e + 1), EncodeMappingEntry(maps[p].entries[e]), 4));
     }
     s.push_back(Write(map, 0, maps[p].count, 1));
     s.push_back(Write(comm, 2, 1, 1));  // synchronous, every SYNC
@@ -48,7 +51,8 @@ std::vector<SetupStep> DriveSetupSteps(const JointDriveConfig& drive, const Driv
   s.push_back(Read(0x1000, 0, SetupTag::kDeviceType));
   s.push_back(Read(0x1008, 0, SetupTag::kDeviceName));  // usually segmented
   AddCommunication(s, bus);
-  s.push_back(Write(kObjAbortConnection, 0, static_cast<uint16_t>(drive.abort_connection_option), 2));
+  s.push_back(
+      Write(kObjAbortConnection, 0, static_cast<uint16_t>(drive.abort_connection_option), 2));
   s.push_back(Write(kObjModeOfOperation, 0, static_cast<uint8_t>(kModeCyclicSyncPosition), 1));
   const std::array<int32_t, 2> limits = drive.LimitCounts();
   s.push_back(Write(kObjSoftwareLimits, 1, static_cast<uint32_t>(limits[0]), 4));

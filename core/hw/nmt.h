@@ -30,10 +30,14 @@ enum class NmtState : uint8_t {
 /// "boot-up", "stopped", "operational", "pre-operational".
 constexpr std::string_view NmtStateName(NmtState s) {
   switch (s) {
-    case NmtState::kBootUp: return "boot-up";
-    case NmtState::kStopped: return "stopped";
-    case NmtState::kOperational: return "operational";
-    case NmtState::kPreOperational: return "pre-operational";
+    case NmtState::kBootUp:
+      return "boot-up";
+    case NmtState::kStopped:
+      return "stopped";
+    case NmtState::kOperational:
+      return "operational";
+    case NmtState::kPreOperational:
+      return "pre-operational";
   }
   return "unknown";
 }
@@ -51,9 +55,15 @@ struct NmtRequest {
 
 /// Decodes an NMT frame; nullopt if `f` is not a well-formed NMT command.
 inline std::optional<NmtRequest> DecodeNmt(const CanFrame& f) {
-  if (f.id != kCobNmt || f.len != 2 || f.rtr) return std::nullopt;
+  if (f.id != kCobNmt || f.len != 2 || f.rtr) {
+    return std::nullopt;
+  }
   switch (f.data[0]) {
-    case 0x01: case 0x02: case 0x80: case 0x81: case 0x82:
+    case 0x01:
+    case 0x02:
+    case 0x80:
+    case 0x81:
+    case 0x82:
       return NmtRequest{static_cast<NmtCommand>(f.data[0]), f.data[1]};
     default:
       return std::nullopt;
@@ -76,11 +86,16 @@ inline std::optional<NmtState> DecodeHeartbeat(const CanFrame& f) {
     return std::nullopt;
   }
   switch (f.data[0] & 0x7F) {  // bit 7 is the node-guarding toggle, 0 in heartbeats
-    case 0x00: return NmtState::kBootUp;
-    case 0x04: return NmtState::kStopped;
-    case 0x05: return NmtState::kOperational;
-    case 0x7F: return NmtState::kPreOperational;
-    default: return std::nullopt;
+    case 0x00:
+      return NmtState::kBootUp;
+    case 0x04:
+      return NmtState::kStopped;
+    case 0x05:
+      return NmtState::kOperational;
+    case 0x7F:
+      return NmtState::kPreOperational;
+    default:
+      return std::nullopt;
   }
 }
 

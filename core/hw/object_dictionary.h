@@ -20,10 +20,18 @@ enum class OdAccess : uint8_t { kReadOnly, kWriteOnly, kReadWrite, kConst };
 /// Size in bytes of a numeric type; 0 for strings.
 constexpr std::size_t OdTypeSize(OdType t) {
   switch (t) {
-    case OdType::kBoolean: case OdType::kI8: case OdType::kU8: return 1;
-    case OdType::kI16: case OdType::kU16: return 2;
-    case OdType::kI32: case OdType::kU32: return 4;
-    case OdType::kVisibleString: return 0;
+    case OdType::kBoolean:
+    case OdType::kI8:
+    case OdType::kU8:
+      return 1;
+    case OdType::kI16:
+    case OdType::kU16:
+      return 2;
+    case OdType::kI32:
+    case OdType::kU32:
+      return 4;
+    case OdType::kVisibleString:
+      return 0;
   }
   return 0;
 }
@@ -40,10 +48,10 @@ struct OdEntry {
   OdType type = OdType::kU8;
   OdAccess access = OdAccess::kReadWrite;
   bool pdo_mappable = false;
-  int64_t value = 0;   ///< numeric value (sign-extended for signed types)
-  int64_t min = 0;     ///< allowed range of SDO writes
+  int64_t value = 0;  ///< numeric value (sign-extended for signed types)
+  int64_t min = 0;    ///< allowed range of SDO writes
   int64_t max = 0;
-  std::string text;    ///< value of a VISIBLE_STRING
+  std::string text;  ///< value of a VISIBLE_STRING
 
   uint32_t Key() const { return (uint32_t{index} << 8) | subindex; }
 };

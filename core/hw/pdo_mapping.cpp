@@ -14,13 +14,17 @@ bool PdoMap::Add(const PdoEntry& e) {
 
 int PdoMap::TotalBits() const {
   int bits = 0;
-  for (int i = 0; i < count; ++i) bits += entries[i].bits;
+  for (int i = 0; i < count; ++i) {
+    bits += entries[i].bits;
+  }
   return bits;
 }
 
 int PdoMap::Find(uint16_t index, uint8_t sub) const {
   for (int i = 0; i < count; ++i) {
-    if (entries[i].index == index && entries[i].subindex == sub) return i;
+    if (entries[i].index == index && entries[i].subindex == sub) {
+      return i;
+    }
   }
   return -1;
 }
@@ -47,14 +51,20 @@ uint8_t PackPdo(const PdoMap& map, const int64_t* values, uint8_t* out) {
     offset += bits;
   }
   const uint8_t n = map.Bytes();
-  for (int b = 0; b < n; ++b) out[b] = static_cast<uint8_t>(word >> (8 * b));
+  for (int b = 0; b < n; ++b) {
+    out[b] = static_cast<uint8_t>(word >> (8 * b));
+  }
   return n;
 }
 
 bool UnpackPdo(const PdoMap& map, const uint8_t* data, uint8_t len, uint64_t* raw) {
-  if (len < map.Bytes()) return false;
+  if (len < map.Bytes()) {
+    return false;
+  }
   uint64_t word = 0;
-  for (int b = 0; b < len && b < 8; ++b) word |= static_cast<uint64_t>(data[b]) << (8 * b);
+  for (int b = 0; b < len && b < 8; ++b) {
+    word |= static_cast<uint64_t>(data[b]) << (8 * b);
+  }
   int offset = 0;
   for (int i = 0; i < map.count; ++i) {
     const int bits = map.entries[i].bits;

@@ -51,7 +51,9 @@ uint8_t PackPdo(const PdoMap& map, const int64_t* values, uint8_t* out);
 bool UnpackPdo(const PdoMap& map, const uint8_t* data, uint8_t len, uint64_t* raw);
 /// Sign-extends a `bits`-wide raw field.
 constexpr int64_t SignExtend(uint64_t raw, int bits) {
-  if (bits >= 64) return static_cast<int64_t>(raw);
+  if (bits >= 64) {
+    return static_cast<int64_t>(raw);
+  }
   const int shift = 64 - bits;
   return static_cast<int64_t>(raw << shift) >> shift;
 }

@@ -39,12 +39,15 @@ constexpr AbortText kAbortTexts[] = {
     {0x060A0023, "Resource not available: SDO connection"},
     {0x08000000, "General error"},
     {0x08000020, "Data cannot be transferred or stored to the application"},
-    {0x08000021, "Data cannot be transferred or stored to the application because of local "
-                 "control"},
-    {0x08000022, "Data cannot be transferred or stored to the application because of the "
-                 "present device state"},
-    {0x08000023, "Object dictionary dynamic generation fails or no object dictionary is "
-                 "present"},
+    {0x08000021,
+     "Data cannot be transferred or stored to the application because of local "
+     "control"},
+    {0x08000022,
+     "Data cannot be transferred or stored to the application because of the "
+     "present device state"},
+    {0x08000023,
+     "Object dictionary dynamic generation fails or no object dictionary is "
+     "present"},
     {0x08000024, "No data available"},
 };
 
@@ -52,7 +55,9 @@ constexpr AbortText kAbortTexts[] = {
 
 std::string_view AbortCodeText(uint32_t code) {
   for (const AbortText& a : kAbortTexts) {
-    if (a.code == code) return a.text;
+    if (a.code == code) {
+      return a.text;
+    }
   }
   return "Unknown abort code";
 }

@@ -23,7 +23,9 @@ uint64_t SdoResult::AsUnsigned() const {
 
 int64_t SdoResult::AsSigned() const {
   const std::size_t n = data.size() < 8 ? data.size() : 8;
-  if (n == 0) return 0;
+  if (n == 0) {
+    return 0;
+  }
   const uint64_t v = AsUnsigned();
   const unsigned shift = static_cast<unsigned>(64 - 8 * n);
   return static_cast<int64_t>(v << shift) >> shift;
@@ -31,13 +33,17 @@ int64_t SdoResult::AsSigned() const {
 
 std::string SdoResult::AsString() const {
   std::string s(data.begin(), data.end());
-  while (!s.empty() && s.back() == '\0') s.pop_back();
+  while (!s.empty() && s.back() == '\0') {
+    s.pop_back();
+  }
   return s;
 }
 
 std::vector<uint8_t> LittleEndianBytes(uint64_t value, std::size_t size) {
   std::vector<uint8_t> out(size);
-  for (std::size_t i = 0; i < size; ++i) out[i] = static_cast<uint8_t>(value >> (8 * i));
+  for (std::size_t i = 0; i < size; ++i) {
+    out[i] = static_cast<uint8_t>(value >> (8 * i));
+  }
   return out;
 }
 
@@ -85,8 +91,8 @@ void SdoClient::Finish(bool ok, uint32_t abort_code, bool timed_out, const std::
 }
 
 CanFrame SdoClient::FailAndAbort(uint32_t abort_code, const std::string& why) {
-  Finish(false, abort_code, false, why.empty() ? "" : why + " (" +
-                                                          sdo::DescribeAbort(abort_code) + ")");
+  Finish(false, abort_code, false,
+         why.empty() ? "" : why + " (" + sdo::DescribeAbort(abort_code) + ")");
   return sdo::Abort(SdoRxCobId(node_), result_.index, result_.subindex, abort_code);
 }
 
@@ -100,9 +106,13 @@ CanFrame SdoClient::NextDownloadSegment() {
 }
 
 std::optional<CanFrame> SdoClient::OnResponse(const CanFrame& frame, BusTime now) {
-  if (!Busy() || frame.id != SdoTxCobId(node_)) return std::nullopt;
+  if (!Busy() || frame.id != SdoTxCobId(node_)) {
+    return std::nullopt;
+  }
   const std::optional<sdo::SdoMessage> m = sdo::DecodeResponse(frame);
-  if (!m) return FailAndAbort(sdo::kAbortCommand, "malformed response");
+  if (!m) {
+    return FailAndAbort(sdo::kAbortCommand, "malformed response");
+  }
   const auto cmd = static_cast<sdo::ServerCommand>(m->command);
   if (cmd == sdo::ServerCommand::kAbort) {
     Finish(false, m->abort_code, false, "aborted by server: " + sdo::DescribeAbort(m->abort_code));
@@ -115,7 +125,9 @@ std::optional<CanFrame> SdoClient::OnResponse(const CanFrame& frame, BusTime now
       if (cmd != sdo::ServerCommand::kInitiateUpload) {
         return FailAndAbort(sdo::kAbortCommand, "unexpected response");
       }
-      if (!mux_ok) return FailAndAbort(sdo::kAbortGeneral, "response for another object");
+      if (!mux_ok) {
+        return FailAndAbort(sdo::kAbortGeneral, "response for another object");
+      }
       if (m->expedited) {
         result_.data.assign(m->data.begin(), m->data.begin() + m->data_len);
         Finish(true, 0, false, "");
@@ -133,7 +145,9 @@ std::optional<CanFrame> SdoClient::OnResponse(const CanFrame& frame, BusTime now
       if (cmd != sdo::ServerCommand::kUploadSegment) {
         return FailAndAbort(sdo::kAbortCommand, "unexpected response");
       }
-      if (m->toggle != toggle_) return FailAndAbort(sdo::kAbortToggleBit, "");
+      if (m->toggle != toggle_) {
+        return FailAndAbort(sdo::kAbortToggleBit, "");
+      }
       result_.data.insert(result_.data.end(), m->data.begin(), m->data.begin() + m->data_len);
       if (result_.data.size() > kMaxUpload ||
           (size_known_ && result_.data.size() > expected_size_)) {
@@ -153,7 +167,9 @@ std::optional<CanFrame> SdoClient::OnResponse(const CanFrame& frame, BusTime now
       if (cmd != sdo::ServerCommand::kInitiateDownload) {
         return FailAndAbort(sdo::kAbortCommand, "unexpected response");
       }
-      if (!mux_ok) return FailAndAbort(sdo::kAbortGeneral, "response for another object");
+      if (!mux_ok) {
+        return FailAndAbort(sdo::kAbortGeneral, "response for another object");
+      }
       if (sdo::IsExpedited(result_.data.size())) {
         Finish(true, 0, false, "");
         return std::nullopt;
@@ -165,7 +181,9 @@ std::optional<CanFrame> SdoClient::OnResponse(const CanFrame& frame, BusTime now
       if (cmd != sdo::ServerCommand::kDownloadSegment) {
         return FailAndAbort(sdo::kAbortCommand, "unexpected response");
       }
-      if (m->toggle != toggle_) return FailAndAbort(sdo::kAbortToggleBit, "");
+      if (m->toggle != toggle_) {
+        return FailAndAbort(sdo::kAbortToggleBit, "");
+      }
       if (offset_ == result_.data.size()) {
         Finish(true, 0, false, "");
         return std::nullopt;
@@ -179,7 +197,9 @@ std::optional<CanFrame> SdoClient::OnResponse(const CanFrame& frame, BusTime now
 }
 
 std::optional<CanFrame> SdoClient::CheckTimeout(BusTime now) {
-  if (!Busy() || now < deadline_) return std::nullopt;
+  if (!Busy() || now < deadline_) {
+    return std::nullopt;
+  }
   char why[64];
   std::snprintf(why, sizeof why, "no response within %lld ms (0x05040000 SDO protocol timed out)",
                 static_cast<long long>(timeout_.count()));
@@ -188,7 +208,9 @@ std::optional<CanFrame> SdoClient::CheckTimeout(BusTime now) {
 }
 
 std::optional<SdoResult> SdoClient::TakeResult() {
-  if (phase_ != Phase::kDone) return std::nullopt;
+  if (phase_ != Phase::kDone) {
+    return std::nullopt;
+  }
   phase_ = Phase::kIdle;
   return std::move(result_);
 }

@@ -19,10 +19,10 @@ struct SdoResult {
   uint8_t node = 0;
   uint16_t index = 0;
   uint8_t subindex = 0;
-  bool write = false;       ///< download (true) or upload (false)
+  bool write = false;  ///< download (true) or upload (false)
   bool ok = false;
-  bool timed_out = false;   ///< no response within the timeout
-  uint32_t abort_code = 0;  ///< 0 if ok; the server's, or the one this client sent
+  bool timed_out = false;     ///< no response within the timeout
+  uint32_t abort_code = 0;    ///< 0 if ok; the server's, or the one this client sent
   std::vector<uint8_t> data;  ///< uploaded bytes (little-endian for numbers)
   std::string message;        ///< empty if ok, else "node 3 SDO read 0x1008:00: 0x0602... ..."
 
@@ -73,7 +73,7 @@ class SdoClient {
   Phase phase_ = Phase::kIdle;
   BusTime deadline_{};
   bool toggle_ = false;
-  std::size_t offset_ = 0;     // download: bytes sent so far
+  std::size_t offset_ = 0;      // download: bytes sent so far
   uint32_t expected_size_ = 0;  // upload: size indicated by the server (0 = unknown)
   bool size_known_ = false;
   SdoResult result_;

@@ -38,13 +38,15 @@ CanFrame Initiate(uint32_t cob_id, uint8_t command, uint16_t index, uint8_t sub,
   return f;
 }
 
-CanFrame Segment(uint32_t cob_id, uint8_t command, bool toggle, const uint8_t* data,
-                 std::size_t n, bool last) {
+CanFrame Segment(uint32_t cob_id, uint8_t command, bool toggle, const uint8_t* data, std::size_t n,
+                 bool last) {
   n = std::min(n, kSegmentMax);
   const auto unused = static_cast<uint8_t>(kSegmentMax - n);
   CanFrame f = Blank(cob_id, static_cast<uint8_t>(Cs(command) | (toggle ? 0x10 : 0) |
                                                   (unused << 1) | (last ? 0x01 : 0)));
-  if (n > 0) std::copy_n(data, n, &f.data[1]);
+  if (n > 0) {
+    std::copy_n(data, n, &f.data[1]);
+  }
   return f;
 }
 
@@ -83,8 +85,7 @@ CanFrame InitiateDownload(uint8_t node, uint16_t index, uint8_t sub, const uint8
                           std::size_t n) {
   return Initiate(SdoRxCobId(node), 1, index, sub, data, n);
 }
-CanFrame DownloadSegment(uint8_t node, bool toggle, const uint8_t* data, std::size_t n,
-                         bool last) {
+CanFrame DownloadSegment(uint8_t node, bool toggle, const uint8_t* data, std::size_t n, bool last) {
   return Segment(SdoRxCobId(node), 0, toggle, data, n, last);
 }
 CanFrame InitiateUpload(uint8_t node, uint16_t index, uint8_t sub) {
@@ -127,15 +128,24 @@ std::optional<SdoMessage> DecodeRequest(const CanFrame& f) {
   SdoMessage m;
   m.command = static_cast<uint8_t>(f.data[0] >> 5);
   switch (static_cast<ClientCommand>(m.command)) {
-    case ClientCommand::kDownloadSegment: DecodeSegment(f, m); break;
-    case ClientCommand::kInitiateDownload: DecodeInitiate(f, m); break;
+    case ClientCommand::kDownloadSegment:
+      DecodeSegment(f, m);
+      break;
+    case ClientCommand::kInitiateDownload:
+      DecodeInitiate(f, m);
+      break;
     case ClientCommand::kInitiateUpload:
       m.index = GetU16(&f.data[1]);
       m.subindex = f.data[3];
       break;
-    case ClientCommand::kUploadSegment: m.toggle = (f.data[0] & 0x10) != 0; break;
-    case ClientCommand::kAbort: DecodeAbort(f, m); break;
-    default: return std::nullopt;  // 5 = block upload, 6 = block download: not supported
+    case ClientCommand::kUploadSegment:
+      m.toggle = (f.data[0] & 0x10) != 0;
+      break;
+    case ClientCommand::kAbort:
+      DecodeAbort(f, m);
+      break;
+    default:
+      return std::nullopt;  // 5 = block upload, 6 = block download: not supported
   }
   return m;
 }
@@ -147,15 +157,24 @@ std::optional<SdoMessage> DecodeResponse(const CanFrame& f) {
   SdoMessage m;
   m.command = static_cast<uint8_t>(f.data[0] >> 5);
   switch (static_cast<ServerCommand>(m.command)) {
-    case ServerCommand::kUploadSegment: DecodeSegment(f, m); break;
-    case ServerCommand::kDownloadSegment: m.toggle = (f.data[0] & 0x10) != 0; break;
-    case ServerCommand::kInitiateUpload: DecodeInitiate(f, m); break;
+    case ServerCommand::kUploadSegment:
+      DecodeSegment(f, m);
+      break;
+    case ServerCommand::kDownloadSegment:
+      m.toggle = (f.data[0] & 0x10) != 0;
+      break;
+    case ServerCommand::kInitiateUpload:
+      DecodeInitiate(f, m);
+      break;
     case ServerCommand::kInitiateDownload:
       m.index = GetU16(&f.data[1]);
       m.subindex = f.data[3];
       break;
-    case ServerCommand::kAbort: DecodeAbort(f, m); break;
-    default: return std::nullopt;
+    case ServerCommand::kAbort:
+      DecodeAbort(f, m);
+      break;
+    default:
+      return std::nullopt;
   }
   return m;
 }

@@ -19,12 +19,18 @@ namespace exo::hw::sdo {
 
 /// Client command specifier (ccs), client → server, COB-ID 0x600 + node.
 enum class ClientCommand : uint8_t {
-  kDownloadSegment = 0, kInitiateDownload = 1, kInitiateUpload = 2, kUploadSegment = 3,
+  kDownloadSegment = 0,
+  kInitiateDownload = 1,
+  kInitiateUpload = 2,
+  kUploadSegment = 3,
   kAbort = 4
 };
 /// Server command specifier (scs), server → client, COB-ID 0x580 + node.
 enum class ServerCommand : uint8_t {
-  kUploadSegment = 0, kDownloadSegment = 1, kInitiateUpload = 2, kInitiateDownload = 3,
+  kUploadSegment = 0,
+  kDownloadSegment = 1,
+  kInitiateUpload = 2,
+  kInitiateDownload = 3,
   kAbort = 4
 };
 
@@ -58,8 +64,7 @@ struct SdoMessage {
 CanFrame InitiateDownload(uint8_t node, uint16_t index, uint8_t sub, const uint8_t* data,
                           std::size_t n);
 /// Download segment: up to 7 bytes, toggle bit, `last` sets the c bit.
-CanFrame DownloadSegment(uint8_t node, bool toggle, const uint8_t* data, std::size_t n,
-                         bool last);
+CanFrame DownloadSegment(uint8_t node, bool toggle, const uint8_t* data, std::size_t n, bool last);
 /// Initiate upload (read) of index:sub.
 CanFrame InitiateUpload(uint8_t node, uint16_t index, uint8_t sub);
 /// Upload segment request with the toggle bit.

@@ -15,7 +15,9 @@ CanFrame SdoServer::AbortReply(uint32_t code) {
 }
 
 std::optional<CanFrame> SdoServer::OnRequest(const CanFrame& frame, BusTime now) {
-  if (frame.id != SdoRxCobId(node_)) return std::nullopt;
+  if (frame.id != SdoRxCobId(node_)) {
+    return std::nullopt;
+  }
   const std::optional<sdo::SdoMessage> m = sdo::DecodeRequest(frame);
   if (!m) {
     // an SDO frame we cannot parse (wrong length, block transfer): abort with the mux it names
@@ -48,15 +50,21 @@ std::optional<CanFrame> SdoServer::OnRequest(const CanFrame& frame, BusTime now)
     }
 
     case sdo::ClientCommand::kUploadSegment: {
-      if (phase_ != Phase::kUpload) return AbortReply(sdo::kAbortCommand);
-      if (m->toggle != toggle_) return AbortReply(sdo::kAbortToggleBit);
+      if (phase_ != Phase::kUpload) {
+        return AbortReply(sdo::kAbortCommand);
+      }
+      if (m->toggle != toggle_) {
+        return AbortReply(sdo::kAbortToggleBit);
+      }
       const std::size_t remaining = buffer_.size() - offset_;
       const std::size_t n = remaining < sdo::kSegmentMax ? remaining : sdo::kSegmentMax;
       const bool last = offset_ + n == buffer_.size();
       CanFrame f = sdo::UploadSegmentResponse(node_, toggle_, buffer_.data() + offset_, n, last);
       offset_ += n;
       toggle_ = !toggle_;
-      if (last) phase_ = Phase::kIdle;
+      if (last) {
+        phase_ = Phase::kIdle;
+      }
       return f;
     }
 
@@ -70,7 +78,9 @@ std::optional<CanFrame> SdoServer::OnRequest(const CanFrame& frame, BusTime now)
       if (m->expedited) {
         // without a size indication the length is that of the object itself
         std::size_t n = m->data_len;
-        if (!m->size_indicated && OdTypeSize(e->type) != 0) n = OdTypeSize(e->type);
+        if (!m->size_indicated && OdTypeSize(e->type) != 0) {
+          n = OdTypeSize(e->type);
+        }
         if (const uint32_t abort = od_.WriteBytes(index_, sub_, m->data.data(), n); abort != 0) {
           return AbortReply(abort);
         }
@@ -82,7 +92,9 @@ std::optional<CanFrame> SdoServer::OnRequest(const CanFrame& frame, BusTime now)
       }
       size_known_ = m->size_indicated;
       expected_ = m->size;
-      if (size_known_ && expected_ > 1024) return AbortReply(sdo::kAbortOutOfMemory);
+      if (size_known_ && expected_ > 1024) {
+        return AbortReply(sdo::kAbortOutOfMemory);
+      }
       buffer_.clear();
       toggle_ = false;
       phase_ = Phase::kDownload;
@@ -90,8 +102,12 @@ std::optional<CanFrame> SdoServer::OnRequest(const CanFrame& frame, BusTime now)
     }
 
     case sdo::ClientCommand::kDownloadSegment: {
-      if (phase_ != Phase::kDownload) return AbortReply(sdo::kAbortCommand);
-      if (m->toggle != toggle_) return AbortReply(sdo::kAbortToggleBit);
+      if (phase_ != Phase::kDownload) {
+        return AbortReply(sdo::kAbortCommand);
+      }
+      if (m->toggle != toggle_) {
+        return AbortReply(sdo::kAbortToggleBit);
+      }
       buffer_.insert(buffer_.end(), m->data.begin(), m->data.begin() + m->data_len);
       if (buffer_.size() > 1024 || (size_known_ && buffer_.size() > expected_)) {
         return AbortReply(sdo::kAbortLengthTooHigh);
@@ -115,7 +131,9 @@ std::optional<CanFrame> SdoServer::OnRequest(const CanFrame& frame, BusTime now)
 }
 
 std::optional<CanFrame> SdoServer::CheckTimeout(BusTime now) {
-  if (phase_ == Phase::kIdle || now < deadline_) return std::nullopt;
+  if (phase_ == Phase::kIdle || now < deadline_) {
+    return std::nullopt;
+  }
   return AbortReply(sdo::kAbortTimeout);
 }
 

@@ -34,7 +34,9 @@ PdoMap CuffPdoMap() {
 }
 
 bool DecodeInsolePdo(int pdo, const CanFrame& frame, InsoleReading& into) {
-  if (frame.len < 2 || frame.len % 2 != 0 || pdo < 0 || pdo > 1) return false;
+  if (frame.len < 2 || frame.len % 2 != 0 || pdo < 0 || pdo > 1) {
+    return false;
+  }
   const int n = frame.len / 2;
   for (int i = 0; i < n; ++i) {
     into.pressure_kpa[4 * pdo + i] = GetU16(&frame.data[2 * i]) * kPressureLsbKpa;
@@ -44,7 +46,9 @@ bool DecodeInsolePdo(int pdo, const CanFrame& frame, InsoleReading& into) {
 }
 
 std::optional<CuffReading> DecodeCuffPdo(const CanFrame& frame) {
-  if (frame.len < 8) return std::nullopt;
+  if (frame.len < 8) {
+    return std::nullopt;
+  }
   CuffReading r;
   for (int i = 0; i < 3; ++i) {
     r.force_n[i] = static_cast<int16_t>(GetU16(&frame.data[2 * i])) * kForceLsbN;

@@ -13,7 +13,9 @@ ObjectDictionary SensorNode::MakeDictionary(const SensorNodeConfig& config) {
     id.device_name = "ExoBalance sim insole " + config.location;
     id.product_code = 0x2100;
     id.default_tpdo.push_back(InsolePdoMap(0, config.cells));
-    if (config.cells > 4) id.default_tpdo.push_back(InsolePdoMap(1, config.cells));
+    if (config.cells > 4) {
+      id.default_tpdo.push_back(InsolePdoMap(1, config.cells));
+    }
     od.AddNumber(kObjInsolePressure, 0, T::kU8, A::kConst, config.cells);
     for (int c = 1; c <= config.cells; ++c) {
       od.AddNumber(kObjInsolePressure, static_cast<uint8_t>(c), T::kU16, A::kReadOnly, 0, true);
@@ -23,7 +25,9 @@ ObjectDictionary SensorNode::MakeDictionary(const SensorNodeConfig& config) {
     id.product_code = 0x2110;
     id.default_tpdo.push_back(CuffPdoMap());
     od.AddNumber(kObjCuffForce, 0, T::kU8, A::kConst, 5);
-    for (uint8_t s = 1; s <= 3; ++s) od.AddNumber(kObjCuffForce, s, T::kI16, A::kReadOnly, 0, true);
+    for (uint8_t s = 1; s <= 3; ++s) {
+      od.AddNumber(kObjCuffForce, s, T::kI16, A::kReadOnly, 0, true);
+    }
     od.AddNumber(kObjCuffForce, 4, T::kU8, A::kReadOnly, 0, true);
     od.AddNumber(kObjCuffForce, 5, T::kU8, A::kReadOnly, 0, true);
   }
@@ -71,8 +75,12 @@ void SensorNode::Poll(BusTime now, CanFrameSink& out) {
     slave_.SetSilent(false);
   }
   const uint32_t req = requested_faults_.exchange(0);
-  if (req & (1u << static_cast<int>(DriveFault::kHeartbeatLoss))) slave_.SetHeartbeatMuted(true);
-  if (req & (1u << static_cast<int>(DriveFault::kBusOff))) slave_.SetSilent(true);
+  if (req & (1u << static_cast<int>(DriveFault::kHeartbeatLoss))) {
+    slave_.SetHeartbeatMuted(true);
+  }
+  if (req & (1u << static_cast<int>(DriveFault::kBusOff))) {
+    slave_.SetSilent(true);
+  }
   slave_.Poll(now, out);
   slave_.TakeConsumerTimeout();  // a sensor has nothing to stop
   nmt_ = slave_.nmt_state();

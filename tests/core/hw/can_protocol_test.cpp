@@ -92,20 +92,26 @@ class CanProtocolTest : public QObject {
     QTest::addColumn<QString>("text");
     QTest::addColumn<QString>("klass");
     QTest::newRow("over-current") << QByteArray::fromHex("1023030000000000") << 0x2310u << 0x03u
-                                  << "Continuous over-current" << "Current, device output side";
+                                  << "Continuous over-current"
+                                  << "Current, device output side";
     QTest::newRow("heartbeat") << QByteArray::fromHex("3081110000000000") << 0x8130u << 0x11u
-                               << "Life guard error or heartbeat error" << "Communication";
-    QTest::newRow("following error") << QByteArray::fromHex("1186210000000000") << 0x8611u
-                                     << 0x21u << "Following error (position control)"
+                               << "Life guard error or heartbeat error"
+                               << "Communication";
+    QTest::newRow("following error") << QByteArray::fromHex("1186210000000000") << 0x8611u << 0x21u
+                                     << "Following error (position control)"
                                      << "Position controller";
-    QTest::newRow("drive temperature") << QByteArray::fromHex("10430900") << 0x4310u << 0x09u
-                                       << "Excess temperature drive" << "Drive temperature";
+    QTest::newRow("drive temperature")
+        << QByteArray::fromHex("10430900") << 0x4310u << 0x09u << "Excess temperature drive"
+        << "Drive temperature";
     QTest::newRow("reset") << QByteArray::fromHex("0000000000000000") << 0x0000u << 0x00u
-                           << "Error reset or no error" << "Error reset or no error";
-    QTest::newRow("unknown mains") << QByteArray::fromHex("1131040000000000") << 0x3111u << 0x04u
-                                   << "Mains voltage" << "Mains voltage";
-    QTest::newRow("device specific") << QByteArray::fromHex("42ff810000000000") << 0xFF42u
-                                     << 0x81u << "Device specific" << "Device specific";
+                           << "Error reset or no error"
+                           << "Error reset or no error";
+    QTest::newRow("unknown mains")
+        << QByteArray::fromHex("1131040000000000") << 0x3111u << 0x04u << "Mains voltage"
+        << "Mains voltage";
+    QTest::newRow("device specific")
+        << QByteArray::fromHex("42ff810000000000") << 0xFF42u << 0x81u << "Device specific"
+        << "Device specific";
   }
   void decodesEmcy() {
     QFETCH(QByteArray, payload);
@@ -129,8 +135,9 @@ class CanProtocolTest : public QObject {
   void describesEmcy() {
     const auto m = DecodeEmcy(EncodeEmcy(2, 0x2310, kErrGeneric | kErrCurrent));
     QVERIFY(m);
-    QCOMPARE(DescribeEmcy(*m),
-             std::string("node 2 EMCY 0x2310 Continuous over-current (register: generic, current)"));
+    QCOMPARE(
+        DescribeEmcy(*m),
+        std::string("node 2 EMCY 0x2310 Continuous over-current (register: generic, current)"));
     QCOMPARE(ErrorRegisterText(0), std::string("none"));
     QVERIFY(!DecodeEmcy(CanFrame::Make(0x80, {0x10, 0x23, 0x01})));  // SYNC id
     QVERIFY(!DecodeEmcy(CanFrame::Make(0x82, {0x10, 0x23})));        // too short
@@ -165,7 +172,9 @@ class CanProtocolTest : public QObject {
       QVERIFY(map.Add({index, sub, bits}));
     }
     std::array<int64_t, 8> in{};
-    for (int i = 0; i < values.size(); ++i) in[i] = values[i];
+    for (int i = 0; i < values.size(); ++i) {
+      in[i] = values[i];
+    }
     std::array<uint8_t, 8> out{};
     const uint8_t n = PackPdo(map, in.data(), out.data());
     QCOMPARE(QByteArray(reinterpret_cast<const char*>(out.data()), n).toHex(), bytes.toHex());
@@ -204,8 +213,8 @@ class CanProtocolTest : public QObject {
     QCOMPARE(InsolePdoMap(1, 6).count, uint8_t(2));
     QCOMPARE(InsolePdoMap(1, 4).count, uint8_t(0));
     // cuff: fx fy fz i16 0.1 N, sequence, status
-    const auto c = DecodeCuffPdo(CanFrame::Make(0x1A2, {0xB8, 0x0B, 0x00, 0x00, 0x9C, 0xFF,
-                                                        7, kCuffOverload}));
+    const auto c = DecodeCuffPdo(
+        CanFrame::Make(0x1A2, {0xB8, 0x0B, 0x00, 0x00, 0x9C, 0xFF, 7, kCuffOverload}));
     QVERIFY(c);
     QCOMPARE(c->force_n[0], 300.0);
     QCOMPARE(c->force_n[2], -10.0);

@@ -4,6 +4,8 @@
 
 #include <QtTest>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 
 #include "core/hw/cob_id.h"
 #include "core/hw/sdo_abort.h"
@@ -16,6 +18,23 @@ using namespace std::chrono_literals;
 using exo::ExoJoint;
 using exo::kExoJointCount;
 
+// counting operator new: proves the control-thread API does not allocate
+namespace {
+thread_local bool g_counting = false;
+int g_allocations = 0;
+}  // namespace
+void* operator new(std::size_t n) {
+  if (g_counting) {
+    ++g_allocations;
+  }
+  if (void* p = std::malloc(n == 0 ? 1 : n)) {
+    return p;
+  }
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
 namespace {
 
 struct Rig {
@@ -26,13 +45,14 @@ struct Rig {
   QStringList events;
 
   explicit Rig(HwConfig c, int skip_drive = -1)
-      : config(std::move(c)), nodes(config, true, skip_drive), master(config),
-        bus(Participants()) {
+      : config(std::move(c)), nodes(config, true, skip_drive), master(config), bus(Participants()) {
     bus.Start();
   }
   std::vector<CanParticipant*> Participants() {
     std::vector<CanParticipant*> p{&master};
-    for (CanParticipant* n : nodes.Participants()) p.push_back(n);
+    for (CanParticipant* n : nodes.Participants()) {
+      p.push_back(n);
+    }
     return p;
   }
   bool Reach(MasterPhase phase, std::chrono::milliseconds limit = 5s) {
@@ -61,7 +81,8 @@ class CanopenMemoryTest : public QObject {
   void bootsConfiguresAndEnables() {
     Rig rig(ShippedConfig());
     QVERIFY(rig.Boot());
-    QVERIFY2(Contains(rig.events, "all drives in Operation enabled"), qPrintable(rig.events.join("\n")));
+    QVERIFY2(Contains(rig.events, "all drives in Operation enabled"),
+             qPrintable(rig.events.join("\n")));
     for (std::size_t j = 0; j < kExoJointCount; ++j) {
       const DriveNodeStatus s = rig.nodes.drives[j]->Status();
       QCOMPARE(s.state, Cia402State::kOperationEnabled);
@@ -69,7 +90,8 @@ class CanopenMemoryTest : public QObject {
       QCOMPARE(int(s.mode), 8);
       QVERIFY(s.sync_count > 0);
     }
-    QCOMPARE(rig.master.DeviceName(ExoJoint::kLeftKnee), std::string("ExoBalance sim drive left_knee"));
+    QCOMPARE(rig.master.DeviceName(ExoJoint::kLeftKnee),
+             std::string("ExoBalance sim drive left_knee"));
     const JointActuals a = rig.master.LatestActuals();
     QVERIFY(a.AllEnabled());
     QCOMPARE(a.AnyFlags() & ~uint32_t(kDriveTargetClamped), 0u);
@@ -78,7 +100,8 @@ class CanopenMemoryTest : public QObject {
     rig.bus.RunFor(20ms);
     QCOMPARE(read.get().AsUnsigned(), uint64_t(0x60FF0020));
     QVERIFY2(!Contains(rig.events, "continuing without"), "no sensor is reported missing");
-    QVERIFY(Contains(rig.events, "insole left_foot (node 0x21): \"ExoBalance sim insole left_foot\""));
+    QVERIFY(
+        Contains(rig.events, "insole left_foot (node 0x21): \"ExoBalance sim insole left_foot\""));
   }
 
   void followsCommandedPositions() {
@@ -104,7 +127,9 @@ class CanopenMemoryTest : public QObject {
     QVERIFY2(worst < 0.08, qPrintable(QString("tracking error %1 rad").arg(worst)));
     // hold: converge onto the last target
     const std::array<double, kExoJointCount> hold = {-0.1, 0.2, 0.9, 0.05};
-    for (int k = 0; k < 75; ++k) rig.Tick(hold);
+    for (int k = 0; k < 75; ++k) {
+      rig.Tick(hold);
+    }
     const JointActuals a = rig.master.LatestActuals();
     for (std::size_t j = 0; j < kExoJointCount; ++j) {
       QVERIFY2(std::abs(a.drive[j].position_rad - hold[j]) < 2e-3,
@@ -120,7 +145,9 @@ class CanopenMemoryTest : public QObject {
   void clampsTargetsToLimits() {
     Rig rig(ShippedConfig());
     QVERIFY(rig.Boot());
-    for (int k = 0; k < 60; ++k) rig.Tick({1.5, 0.0, 0.0, 0.0});  // hip max is 0.5 rad
+    for (int k = 0; k < 60; ++k) {
+      rig.Tick({1.5, 0.0, 0.0, 0.0});  // hip max is 0.5 rad
+    }
     const JointActuals a = rig.master.LatestActuals();
     QVERIFY(a.drive[0].flags & kDriveTargetClamped);
     QVERIFY(std::abs(a.drive[0].target_rad - 0.5) < 1e-4);
@@ -134,7 +161,8 @@ class CanopenMemoryTest : public QObject {
     const BusTime injected = rig.bus.now();
     QVERIFY(rig.bus.RunUntil(
         [&] { return rig.master.LatestActuals().drive[2].flags & kDriveHeartbeatLost; }, 1s));
-    const auto delay = std::chrono::duration_cast<std::chrono::milliseconds>(rig.bus.now() - injected);
+    const auto delay =
+        std::chrono::duration_cast<std::chrono::milliseconds>(rig.bus.now() - injected);
     QVERIFY2(delay <= 300ms && delay >= 150ms, qPrintable(QString::number(delay.count())));
     Drain(rig.master, rig.events);
     QVERIFY(Contains(rig.events, "fault right_knee (node 3) heartbeat lost (none for 250 ms)"));
@@ -158,13 +186,18 @@ class CanopenMemoryTest : public QObject {
     QFETCH(int, option);
     QFETCH(Cia402State, reaction);
     HwConfig c = ShippedConfig();
-    for (JointDriveConfig& d : c.drives) d.abort_connection_option = static_cast<int16_t>(option);
+    for (JointDriveConfig& d : c.drives) {
+      d.abort_connection_option = static_cast<int16_t>(option);
+    }
     Rig rig(std::move(c));
     QVERIFY(rig.Boot());
-    for (int k = 0; k < 25; ++k) rig.Tick({0.3, 0.3, 0.6, 0.6});  // moving
+    for (int k = 0; k < 25; ++k) {
+      rig.Tick({0.3, 0.3, 0.6, 0.6});  // moving
+    }
     rig.bus.Mute(0);  // the master crashes mid-motion
     const BusTime lost = rig.bus.now();
-    QVERIFY(rig.bus.RunUntil([&] { return rig.drive(ExoJoint::kLeftKnee).Status().master_lost; }, 1s));
+    QVERIFY(
+        rig.bus.RunUntil([&] { return rig.drive(ExoJoint::kLeftKnee).Status().master_lost; }, 1s));
     QVERIFY(rig.bus.now() - lost <= 300ms);
     rig.bus.RunFor(1s);
     for (const auto& d : rig.nodes.drives) {
@@ -172,8 +205,12 @@ class CanopenMemoryTest : public QObject {
       QCOMPARE(s.state, reaction);
       QCOMPARE(s.abort_reactions, 1);
       QCOMPARE(s.nmt, NmtState::kPreOperational);  // 0x1029: heartbeat event -> pre-operational
-      if (option != 0) QCOMPARE(s.velocity_counts_s, 0);
-      if (option == 1) QCOMPARE(s.error_code, uint16_t(0x8130));
+      if (option != 0) {
+        QCOMPARE(s.velocity_counts_s, 0);
+      }
+      if (option == 1) {
+        QCOMPARE(s.error_code, uint16_t(0x8130));
+      }
     }
   }
 
@@ -184,8 +221,9 @@ class CanopenMemoryTest : public QObject {
     QVERIFY(rig.bus.RunUntil(
         [&] { return rig.master.LatestActuals().drive[1].state == Cia402State::kFault; }, 1s));
     Drain(rig.master, rig.events);
-    QVERIFY2(Contains(rig.events, "fault left_hip (node 2) EMCY 0x2310 Continuous over-current "
-                                  "(generic, current)"),
+    QVERIFY2(Contains(rig.events,
+                      "fault left_hip (node 2) EMCY 0x2310 Continuous over-current "
+                      "(generic, current)"),
              qPrintable(rig.events.join("\n")));
     QVERIFY(Contains(rig.events, "left_hip (node 2) dropped out of Operation enabled (Fault"));
     const JointActuals a = rig.master.LatestActuals();
@@ -203,18 +241,24 @@ class CanopenMemoryTest : public QObject {
   void quickStopAndReenable() {
     Rig rig(ShippedConfig());
     QVERIFY(rig.Boot());
-    for (int k = 0; k < 20; ++k) rig.Tick({0.4, 0.4, 1.2, 1.2});
+    for (int k = 0; k < 20; ++k) {
+      rig.Tick({0.4, 0.4, 1.2, 1.2});
+    }
     rig.master.RequestQuickStop();
     QVERIFY(rig.Reach(MasterPhase::kQuickStop, 100ms));
-    QVERIFY(rig.bus.RunUntil([&] {
-      for (const auto& d : rig.nodes.drives) {
-        if (d->Status().state != Cia402State::kQuickStopActive) return false;
-      }
-      return true;
-    }, 200ms));
+    QVERIFY(rig.bus.RunUntil(
+        [&] {
+          for (const auto& d : rig.nodes.drives) {
+            if (d->Status().state != Cia402State::kQuickStopActive) return false;
+          }
+          return true;
+        },
+        200ms));
     QVERIFY(Contains(rig.events, "safety_reaction quick stop of all drives"));
     rig.bus.RunFor(300ms);
-    for (const auto& d : rig.nodes.drives) QCOMPARE(d->Status().velocity_counts_s, 0);
+    for (const auto& d : rig.nodes.drives) {
+      QCOMPARE(d->Status().velocity_counts_s, 0);
+    }
     rig.master.RequestEnable();
     QVERIFY(rig.Reach(MasterPhase::kOperational, 1s));
   }
@@ -223,7 +267,9 @@ class CanopenMemoryTest : public QObject {
     Rig rig(ShippedConfig());
     QVERIFY(rig.Boot());
     rig.drive(ExoJoint::kRightHip).InjectFault(DriveFault::kStuckJoint);
-    for (int k = 0; k < 50; ++k) rig.Tick({0.3, 0.0, 0.0, 0.0});
+    for (int k = 0; k < 50; ++k) {
+      rig.Tick({0.3, 0.0, 0.0, 0.0});
+    }
     const JointActuals a = rig.master.LatestActuals();
     QVERIFY(std::abs(a.drive[0].position_rad) < 1e-3);
     QVERIFY(a.drive[0].flags & kDriveFollowingError);
@@ -254,21 +300,27 @@ class CanopenMemoryTest : public QObject {
     }
     rig.bus.Mute(0);
     rig.bus.RunFor(1s);
-    for (const auto& d : rig.nodes.drives) QCOMPARE(d->Status().abort_reactions, 0);
+    for (const auto& d : rig.nodes.drives) {
+      QCOMPARE(d->Status().abort_reactions, 0);
+    }
   }
 
   void sensorsReachTheMaster() {
     Rig rig(ShippedConfig());
     QVERIFY(rig.Boot());
     std::array<double, 8> kpa{};
-    for (int c = 0; c < 8; ++c) kpa[c] = 10.0 * (c + 1) + 0.04;
-    rig.nodes.sensors[1]->SetInsolePressures(kpa);                // left foot
-    rig.nodes.sensors[4]->SetCuffForce({45.0, -1.0, -12.3}, 0);   // right shank
+    for (int c = 0; c < 8; ++c) {
+      kpa[c] = 10.0 * (c + 1) + 0.04;
+    }
+    rig.nodes.sensors[1]->SetInsolePressures(kpa);               // left foot
+    rig.nodes.sensors[4]->SetCuffForce({45.0, -1.0, -12.3}, 0);  // right shank
     rig.bus.RunFor(100ms);
     const SensorActuals s = rig.master.LatestSensors();
     QVERIFY(s.insole_valid[1] && s.cuff_valid[2]);
     QCOMPARE(s.insole[1].cells, 8);
-    for (int c = 0; c < 8; ++c) QCOMPARE(s.insole[1].pressure_kpa[c], 10.0 * (c + 1));
+    for (int c = 0; c < 8; ++c) {
+      QCOMPARE(s.insole[1].pressure_kpa[c], 10.0 * (c + 1));
+    }
     QCOMPARE(s.cuff[2].force_n[0], 45.0);
     QCOMPARE(s.cuff[2].force_n[2], -12.3);
     QCOMPARE(s.insole[0].pressure_kpa[0], 0.0);
@@ -292,6 +344,32 @@ class CanopenMemoryTest : public QObject {
              QString("node 1 SDO read 0x2001:00: aborted by server: 0x06020000 Object does not "
                      "exist in the object dictionary"));
     QCOMPARE(read_only.get().abort_code, sdo::kAbortReadOnly);
+  }
+
+  void controlThreadCallsDoNotAllocate() {
+    Rig rig(ShippedConfig());
+    QVERIFY(rig.Boot());
+    rig.drive(ExoJoint::kLeftHip).InjectFault(DriveFault::kEmcy);  // events waiting
+    rig.bus.RunFor(100ms);
+    exo::SessionEvent buf[8];
+    g_allocations = 0;
+    g_counting = true;
+    rig.master.WriteTargets({0.1, 0.1, 0.2, 0.2}, {0.0, 0.0, 0.1, 0.1});
+    const JointActuals a = rig.master.LatestActuals();
+    const SensorActuals s = rig.master.LatestSensors();
+    const std::size_t n = rig.master.TakeEvents(buf, 8);
+    rig.master.RequestQuickStop();
+    const MasterPhase p = rig.master.phase();
+    g_counting = false;
+    QCOMPARE(g_allocations, 0);
+    QVERIFY(n > 0);
+    QVERIFY(a.sync_count > 0 && s.time_s > 0 && p == MasterPhase::kOperational);
+    // the counter itself works
+    g_counting = true;
+    auto* probe = new std::vector<int>(3);
+    g_counting = false;
+    delete probe;
+    QVERIFY(g_allocations >= 1);
   }
 
   void missingDriveFailsBoot() {

@@ -29,7 +29,9 @@ template <class F>
 std::optional<std::chrono::milliseconds> WaitFor(F done, std::chrono::milliseconds limit) {
   const auto start = Clock::now();
   while (Clock::now() - start < limit) {
-    if (done()) return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
+    if (done()) {
+      return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
+    }
     std::this_thread::sleep_for(1ms);
   }
   return std::nullopt;
@@ -44,8 +46,8 @@ struct Rig {
   QStringList events;
   long long boot_ms = 0;
 
-  Rig(HwConfig c, const std::string& interface) : config(Configure(std::move(c), interface)),
-      nodes(config), master(config) {
+  Rig(HwConfig c, const std::string& interface)
+      : config(Configure(std::move(c), interface)), nodes(config), master(config) {
     CanBusOptions o = CanBusOptions::FromSettings(config.bus);
     sim_bus = std::make_unique<CanBus>(o, nodes.Participants());
     master_bus = std::make_unique<CanBus>(o, std::vector<CanParticipant*>{&master});
@@ -116,7 +118,8 @@ class CanopenVirtualcanTest : public QObject {
       QCOMPARE(int(d->Status().mode), 8);
     }
     // 0x1008 was read by segmented upload at boot (30 bytes)
-    QCOMPARE(rig.master.DeviceName(ExoJoint::kRightHip), std::string("ExoBalance sim drive right_hip"));
+    QCOMPARE(rig.master.DeviceName(ExoJoint::kRightHip),
+             std::string("ExoBalance sim drive right_hip"));
     QVERIFY(rig.master.LatestActuals().AllEnabled());
     QVERIFY(rig.sim_bus->Stats().rx_frames > 100);
     QVERIFY(rig.master_bus->Stats().tx_frames > 100);
@@ -133,7 +136,7 @@ class CanopenVirtualcanTest : public QObject {
     QCOMPARE(name.AsString(), std::string("ExoBalance sim drive left_knee"));
     const std::string label = "right hip drive, clinic room 2, serial 0042";
     const std::vector<uint8_t> bytes(label.begin(), label.end());
-    QVERIFY(rig.master.WriteSdo(1, 0x2000, 0, bytes).get().ok);     // segmented download
+    QVERIFY(rig.master.WriteSdo(1, 0x2000, 0, bytes).get().ok);  // segmented download
     QCOMPARE(rig.master.ReadSdo(1, 0x2000, 0).get().AsString(), label);
     QCOMPARE(rig.master.ReadSdo(3, 0x1017, 0).get().AsUnsigned(), uint64_t(100));
     QCOMPARE(rig.master.ReadSdo(3, 0x6007, 0).get().AsSigned(), int64_t(3));
@@ -190,13 +193,17 @@ class CanopenVirtualcanTest : public QObject {
     QVERIFY2(worst < 0.08, qPrintable(QString("tracking error %1 rad").arg(worst)));
     // hold the last set-point: the drives settle on it
     const JointActuals held = rig.master.LatestActuals();
-    const auto settled = WaitFor([&] {
-      const JointActuals s = rig.master.LatestActuals();
-      for (std::size_t j = 0; j < kExoJointCount; ++j) {
-        if (std::abs(s.drive[j].position_rad - s.drive[j].target_rad) > 2e-3) return false;
-      }
-      return true;
-    }, 2s);
+    const auto settled = WaitFor(
+        [&] {
+          const JointActuals s = rig.master.LatestActuals();
+          for (std::size_t j = 0; j < kExoJointCount; ++j) {
+            if (std::abs(s.drive[j].position_rad - s.drive[j].target_rad) > 2e-3) {
+              return false;
+            }
+          }
+          return true;
+        },
+        2s);
     QVERIFY(settled);
     for (std::size_t j = 0; j < kExoJointCount; ++j) {
       QVERIFY(std::abs(held.drive[j].target_rad - a[j] * 0.5 * (1 - std::cos(M_PI * 2.98))) < 1e-3);
@@ -211,7 +218,8 @@ class CanopenVirtualcanTest : public QObject {
     const auto took = WaitFor(
         [&] { return rig.master.LatestActuals().drive[3].flags & kDriveHeartbeatLost; }, 1s);
     QVERIFY(took);
-    qInfo("drive heartbeat loss detected %lld ms after it stopped", static_cast<long long>(took->count()));
+    qInfo("drive heartbeat loss detected %lld ms after it stopped",
+          static_cast<long long>(took->count()));
     QVERIFY2(*took <= 300ms, qPrintable(QString("%1 ms").arg(took->count())));
     Drain(rig.master, rig.events);
     QVERIFY(Contains(rig.events, "left_knee (node 4) heartbeat lost"));
@@ -226,14 +234,19 @@ class CanopenVirtualcanTest : public QObject {
       std::this_thread::sleep_for(20ms);
     }
     rig.master_bus.reset();  // the master's process dies: no heartbeat, no SYNC, no set-point
-    const auto took = WaitFor([&] {
-      for (const auto& d : rig.nodes.drives) {
-        if (d->Status().state != Cia402State::kQuickStopActive) return false;
-      }
-      return true;
-    }, 1s);
+    const auto took = WaitFor(
+        [&] {
+          for (const auto& d : rig.nodes.drives) {
+            if (d->Status().state != Cia402State::kQuickStopActive) {
+              return false;
+            }
+          }
+          return true;
+        },
+        1s);
     QVERIFY(took);
-    qInfo("drives in quick stop %lld ms after the master died", static_cast<long long>(took->count()));
+    qInfo("drives in quick stop %lld ms after the master died",
+          static_cast<long long>(took->count()));
     QVERIFY2(*took <= 300ms, qPrintable(QString("%1 ms").arg(took->count())));
     QVERIFY(WaitFor([&] { return rig.drive(ExoJoint::kRightKnee).Status().velocity_counts_s == 0; },
                     1s));
@@ -248,17 +261,19 @@ class CanopenVirtualcanTest : public QObject {
     QVERIFY(rig.Boot());
     rig.drive(ExoJoint::kRightKnee).InjectFault(DriveFault::kEmcy);
     QVERIFY(WaitFor([&] { return rig.master.LatestActuals().drive[2].flags & kDriveEmcy; }, 1s));
-    QVERIFY(WaitFor([&] { return rig.master.LatestActuals().drive[2].state == Cia402State::kFault; },
-                    1s));
+    QVERIFY(WaitFor(
+        [&] { return rig.master.LatestActuals().drive[2].state == Cia402State::kFault; }, 1s));
     Drain(rig.master, rig.events);
     QVERIFY2(Contains(rig.events, "right_knee (node 3) EMCY 0x2310 Continuous over-current"),
              qPrintable(rig.events.join("\n")));
     QCOMPARE(rig.master.LatestActuals().drive[2].error_code, uint16_t(0x2310));
     rig.master.RequestFaultReset();
-    QVERIFY(WaitFor([&] {
-      return rig.drive(ExoJoint::kRightKnee).Status().state == Cia402State::kOperationEnabled &&
-             rig.master.phase() == MasterPhase::kOperational;
-    }, 2s));
+    QVERIFY(WaitFor(
+        [&] {
+          return rig.drive(ExoJoint::kRightKnee).Status().state == Cia402State::kOperationEnabled &&
+                 rig.master.phase() == MasterPhase::kOperational;
+        },
+        2s));
     QCOMPARE(rig.master.LatestActuals().drive[2].flags & (kDriveEmcy | kDriveFault), 0u);
   }
 
@@ -266,13 +281,17 @@ class CanopenVirtualcanTest : public QObject {
     Rig rig(ShippedConfig(), interface_);
     QVERIFY(rig.Boot());
     std::array<double, 8> kpa{};
-    for (int c = 0; c < 8; ++c) kpa[c] = 55.5 + c;
+    for (int c = 0; c < 8; ++c) {
+      kpa[c] = 55.5 + c;
+    }
     rig.nodes.sensors[0]->SetInsolePressures(kpa);
     rig.nodes.sensors[2]->SetCuffForce({-120.0, 0.0, 33.3}, kCuffOverload);
-    QVERIFY(WaitFor([&] {
-      const SensorActuals s = rig.master.LatestSensors();
-      return s.insole[0].pressure_kpa[7] == 62.5 && s.cuff[0].force_n[0] == -120.0;
-    }, 1s));
+    QVERIFY(WaitFor(
+        [&] {
+          const SensorActuals s = rig.master.LatestSensors();
+          return s.insole[0].pressure_kpa[7] == 62.5 && s.cuff[0].force_n[0] == -120.0;
+        },
+        1s));
     const SensorActuals s = rig.master.LatestSensors();
     QCOMPARE(s.cuff[0].status, uint8_t(kCuffOverload));
     QCOMPARE(s.cuff[0].force_n[2], 33.3);
@@ -283,8 +302,9 @@ class CanopenVirtualcanTest : public QObject {
     QVERIFY(rig.Boot());
     rig.master.RequestShutdown();
     QVERIFY(rig.master.WaitForPhase(MasterPhase::kStopped, 3s));
-    QVERIFY(WaitFor([&] { return rig.drive(ExoJoint::kLeftHip).Status().nmt == NmtState::kPreOperational; },
-                    500ms));
+    QVERIFY(WaitFor(
+        [&] { return rig.drive(ExoJoint::kLeftHip).Status().nmt == NmtState::kPreOperational; },
+        500ms));
     rig.master_bus.reset();
     std::this_thread::sleep_for(400ms);
     for (const auto& d : rig.nodes.drives) {

@@ -1,9 +1,9 @@
 // CiA 402 statusword decoding, controlword commands, and the master's controlword sequence
 // driving the drive-side transitions to Operation enabled, quick stop and fault reset.
 
-#include <QtTest>
-
 #include "core/hw/cia402.h"
+
+#include <QtTest>
 
 using namespace exo::hw;
 using S = Cia402State;
@@ -18,7 +18,9 @@ class Cia402Test : public QObject {
       const uint16_t next = ControlwordToward(state, target, cw, reset);
       state = ApplyControlword(state, next, cw, qs_option);
       cw = next;
-      if (state == target) return step;
+      if (state == target) {
+        return step;
+      }
     }
     return -1;
   }
@@ -49,9 +51,8 @@ class Cia402Test : public QObject {
   }
 
   void statuswordRoundTrip() {
-    for (S s : {S::kNotReadyToSwitchOn, S::kSwitchOnDisabled, S::kReadyToSwitchOn,
-                S::kSwitchedOn, S::kOperationEnabled, S::kQuickStopActive,
-                S::kFaultReactionActive, S::kFault}) {
+    for (S s : {S::kNotReadyToSwitchOn, S::kSwitchOnDisabled, S::kReadyToSwitchOn, S::kSwitchedOn,
+                S::kOperationEnabled, S::kQuickStopActive, S::kFaultReactionActive, S::kFault}) {
       QCOMPARE(DecodeStatusword(StatuswordOf(s) | kSwRemote | kSwTargetReached), s);
     }
   }

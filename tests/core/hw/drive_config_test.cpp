@@ -1,10 +1,11 @@
 // The shipped bus configuration, counts <-> rad, and load errors that name file, field, value.
 
+#include "core/hw/drive_config.h"
+
 #include <QFile>
 #include <QtTest>
 #include <numbers>
 
-#include "core/hw/drive_config.h"
 #include "core/hw/master_setup.h"
 
 using namespace exo::hw;
@@ -15,7 +16,9 @@ const std::string kShipped = std::string(EXO_RESOURCE_DIR) + "/hw/exo_drives.jso
 
 std::string ShippedText() {
   QFile f(QString::fromStdString(kShipped));
-  if (!f.open(QIODevice::ReadOnly)) return {};
+  if (!f.open(QIODevice::ReadOnly)) {
+    return {};
+  }
   return f.readAll().toStdString();
 }
 
@@ -74,8 +77,12 @@ class DriveConfigTest : public QObject {
     auto has = [&](uint16_t index, uint8_t sub, uint64_t value) {
       for (const SetupStep& s : steps) {
         uint64_t v = 0;
-        for (std::size_t i = 0; i < s.data.size(); ++i) v |= uint64_t(s.data[i]) << (8 * i);
-        if (s.write && s.index == index && s.subindex == sub && v == value) return true;
+        for (std::size_t i = 0; i < s.data.size(); ++i) {
+          v |= uint64_t(s.data[i]) << (8 * i);
+        }
+        if (s.write && s.index == index && s.subindex == sub && v == value) {
+          return true;
+        }
       }
       return false;
     };
@@ -90,8 +97,8 @@ class DriveConfigTest : public QObject {
     QVERIFY(has(0x1601, 1, 0x60400010u));
     QVERIFY(has(0x1402, 1, 0x80000403u));  // RPDO3 unused, stays disabled
     QVERIFY(has(0x1A00, 3, 0x60770010u));
-    QVERIFY(has(0x1800, 2, 1));             // synchronous
-    QVERIFY(has(0x1801, 1, 0x283u));        // re-enabled
+    QVERIFY(has(0x1800, 2, 1));       // synchronous
+    QVERIFY(has(0x1801, 1, 0x283u));  // re-enabled
     QCOMPARE(steps.front().tag, SetupTag::kDeviceType);
     QCOMPARE(steps.back().tag, SetupTag::kStatusword);
   }
@@ -100,52 +107,73 @@ class DriveConfigTest : public QObject {
     QTest::addColumn<QString>("from");
     QTest::addColumn<QString>("to");
     QTest::addColumn<QString>("message");
-    QTest::newRow("gear ratio") << R"("gear_ratio": 50, "sign": -1)" << R"("gear_ratio": -3, "sign": -1)"
+    QTest::newRow("gear ratio") << R"("gear_ratio": 50, "sign": -1)"
+                                << R"("gear_ratio": -3, "sign": -1)"
                                 << "drives[1].gear_ratio = -3: expected a number in [1, 1000]";
     QTest::newRow("consumer timeout above 300 ms")
-        << R"("consumer_timeout_ms": 250)" << R"("consumer_timeout_ms": 400)"
+        << R"("consumer_timeout_ms": 250)"
+        << R"("consumer_timeout_ms": 400)"
         << "bus.consumer_timeout_ms = 400: expected an integer in [20, 300]";
     QTest::newRow("consumer timeout vs heartbeat")
-        << R"("consumer_timeout_ms": 250)" << R"("consumer_timeout_ms": 120)"
+        << R"("consumer_timeout_ms": 250)"
+        << R"("consumer_timeout_ms": 120)"
         << "bus.consumer_timeout_ms = 120: expected at least 1.5 x the slower heartbeat period";
-    QTest::newRow("duplicate node id") << R"("node_id": 3)" << R"("node_id": 1)"
+    QTest::newRow("duplicate node id") << R"("node_id": 3)"
+                                       << R"("node_id": 1)"
                                        << "drives[2].node_id = 1: expected a node id not used";
-    QTest::newRow("sensor uses master id") << R"("node_id": 37)" << R"("node_id": 127)"
+    QTest::newRow("sensor uses master id") << R"("node_id": 37)"
+                                           << R"("node_id": 127)"
                                            << "sensors[5].node_id = 127";
-    QTest::newRow("unknown joint") << R"("joint": "right_hip")" << R"("joint": "right_hipp")"
+    QTest::newRow("unknown joint") << R"("joint": "right_hip")"
+                                   << R"("joint": "right_hipp")"
                                    << "drives[0].joint = \"right_hipp\": expected right_hip";
     QTest::newRow("unknown profile")
-        << R"("node_id": 1, "profile": "csp_standard")" << R"("node_id": 1, "profile": "csp_x")"
+        << R"("node_id": 1, "profile": "csp_standard")"
+        << R"("node_id": 1, "profile": "csp_x")"
         << "drives[0].profile = \"csp_x\": expected the name of an entry of \"profiles\"";
-    QTest::newRow("pdo entry size") << R"("0x6077:00/16"]])" << R"("0x6077:00/8"]])"
+    QTest::newRow("pdo entry size") << R"("0x6077:00/16"]])"
+                                    << R"("0x6077:00/8"]])"
                                     << "profiles.csp_standard.tpdo[1][1] = \"0x6077:00/8\": "
                                        "expected one of 0x6041:00/16";
-    QTest::newRow("pdo entry syntax") << R"("0x6077:00/16"]])" << R"("6077"]])"
+    QTest::newRow("pdo entry syntax") << R"("0x6077:00/16"]])"
+                                      << R"("6077"]])"
                                       << "profiles.csp_standard.tpdo[1][1] = \"6077\": expected "
                                          "\"0xIIII:SS/BITS\"";
-    QTest::newRow("rpdo object in tpdo") << R"("0x6077:00/16"]])" << R"("0x607A:00/32"]])"
+    QTest::newRow("rpdo object in tpdo") << R"("0x6077:00/16"]])"
+                                         << R"("0x607A:00/32"]])"
                                          << "profiles.csp_standard.tpdo[1][1]";
     QTest::newRow("no statusword")
-        << R"([["0x6041:00/16", "0x6064:00/32"],)" << R"([["0x6064:00/32"],)"
+        << R"([["0x6041:00/16", "0x6064:00/32"],)"
+        << R"([["0x6064:00/32"],)"
         << "profiles.csp_standard.tpdo = [[\"0x6064:00/32\"],[\"0x606C:00/32\",\"0x6077:00/16\"]]: "
            "expected PDOs that map 0x6041 statusword";
-    QTest::newRow("cells vs positions") << R"("cells": 8)" << R"("cells": 6)"
+    QTest::newRow("cells vs positions") << R"("cells": 8)"
+                                        << R"("cells": 6)"
                                         << "sensors[0].cell_positions_m";
-    QTest::newRow("sign") << R"("sign": 1)" << R"("sign": 0)" << "drives[0].sign = 0: expected +1 or -1";
-    QTest::newRow("limits order") << R"("position_max_rad": 0.5)" << R"("position_max_rad": -1.5)"
+    QTest::newRow("sign") << R"("sign": 1)"
+                          << R"("sign": 0)"
+                          << "drives[0].sign = 0: expected +1 or -1";
+    QTest::newRow("limits order") << R"("position_max_rad": 0.5)"
+                                  << R"("position_max_rad": -1.5)"
                                   << "drives[0].position_max_rad = -1.5: expected a value above "
                                      "position_min_rad (-1.2)";
-    QTest::newRow("missing field") << R"("rated_torque_nm": 0.8, )" << ""
+    QTest::newRow("missing field") << R"("rated_torque_nm": 0.8, )"
+                                   << ""
                                    << "drives[0].rated_torque_nm = (missing): expected a number";
-    QTest::newRow("abort option") << R"("abort_connection_option": 3})"
-                                  << R"("abort_connection_option": 7})"
-                                  << "drives[0].abort_connection_option = 7: expected an integer in "
-                                     "[0, 3]";
-    QTest::newRow("cuff location") << R"("location": "left_shank")" << R"("location": "left_arm")"
+    QTest::newRow("abort option")
+        << R"("abort_connection_option": 3})"
+        << R"("abort_connection_option": 7})"
+        << "drives[0].abort_connection_option = 7: expected an integer in "
+           "[0, 3]";
+    QTest::newRow("cuff location") << R"("location": "left_shank")"
+                                   << R"("location": "left_arm")"
                                    << "sensors[5].location = \"left_arm\": expected right_thigh";
-    QTest::newRow("format") << R"("exobalance-hw/1")" << R"("exobalance-hw/2")"
+    QTest::newRow("format") << R"("exobalance-hw/1")"
+                            << R"("exobalance-hw/2")"
                             << "format = \"exobalance-hw/2\": expected \"exobalance-hw/1\"";
-    QTest::newRow("not json") << R"("format")" << R"(format)" << "not a JSON object";
+    QTest::newRow("not json") << R"("format")"
+                              << R"(format)"
+                              << "not a JSON object";
   }
   void rejectsBadFiles() {
     QFETCH(QString, from);

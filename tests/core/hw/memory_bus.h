@@ -13,7 +13,8 @@ namespace exo::hw::test {
 class MemoryBus final : public CanFrameSink {
  public:
   explicit MemoryBus(std::vector<CanParticipant*> participants)
-      : participants_(std::move(participants)), muted_(participants_.size(), false),
+      : participants_(std::move(participants)),
+        muted_(participants_.size(), false),
         now_(BusClock::now()) {}
 
   void Start() {
@@ -27,7 +28,9 @@ class MemoryBus final : public CanFrameSink {
   void Step(std::chrono::microseconds dt = std::chrono::milliseconds(1)) {
     now_ += dt;
     for (std::size_t i = 0; i < participants_.size(); ++i) {
-      if (muted_[i]) continue;
+      if (muted_[i]) {
+        continue;
+      }
       sender_ = i;
       participants_[i]->Poll(now_, *this);
     }
@@ -35,14 +38,18 @@ class MemoryBus final : public CanFrameSink {
   }
   void RunFor(std::chrono::milliseconds d) {
     const BusTime end = now_ + d;
-    while (now_ < end) Step();
+    while (now_ < end) {
+      Step();
+    }
   }
   /// Steps until `done()` or `limit` of virtual time; returns done().
   bool RunUntil(const std::function<bool()>& done, std::chrono::milliseconds limit) {
     const BusTime end = now_ + limit;
     while (now_ < end) {
       Step();
-      if (done()) return true;
+      if (done()) {
+        return true;
+      }
     }
     return done();
   }
@@ -50,7 +57,9 @@ class MemoryBus final : public CanFrameSink {
   void Mute(std::size_t participant, bool muted = true) { muted_[participant] = muted; }
 
   bool Send(const CanFrame& f) noexcept override {
-    if (muted_[sender_]) return false;
+    if (muted_[sender_]) {
+      return false;
+    }
     pending_.push_back({f, sender_});
     log_.push_back(f);
     return true;
@@ -68,7 +77,9 @@ class MemoryBus final : public CanFrameSink {
     for (std::size_t k = 0; k < pending_.size(); ++k) {
       const Item item = pending_[k];
       for (std::size_t i = 0; i < participants_.size(); ++i) {
-        if (i == item.sender || muted_[i]) continue;
+        if (i == item.sender || muted_[i]) {
+          continue;
+        }
         sender_ = i;
         participants_[i]->OnFrame(item.frame, now_, *this);
       }

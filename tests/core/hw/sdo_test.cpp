@@ -45,7 +45,9 @@ Exchange Run(SdoClient& client, SdoServer& server, CanFrame first) {
   while (request) {
     ++x.requests;
     const std::optional<CanFrame> reply = server.OnRequest(*request, t);
-    if (!reply) break;
+    if (!reply) {
+      break;
+    }
     request = client.OnResponse(*reply, t);
   }
   x.result = client.TakeResult().value_or(SdoResult{});
@@ -81,26 +83,28 @@ class SdoTest : public QObject {
     const uint8_t seg7[] = {'E', 'x', 'o', 'B', 'a', 'l', 'a'};
     const uint8_t seg3[] = {'n', 'c', 'e'};
     const uint8_t devtype[] = {0x92, 0x01, 0x02, 0x00};
-    QTest::newRow("initiate upload") << Show(sdo::InitiateUpload(5, 0x1008, 0))
-                                     << QByteArray("605:8:4008100000000000");
+    QTest::newRow("initiate upload")
+        << Show(sdo::InitiateUpload(5, 0x1008, 0)) << QByteArray("605:8:4008100000000000");
     QTest::newRow("expedited download 2 bytes")
         << Show(sdo::InitiateDownload(1, 0x1017, 0, hb, 2)) << QByteArray("601:8:2b17100064000000");
     QTest::newRow("expedited download 4 bytes")
         << Show(sdo::InitiateDownload(1, 0x1016, 1, consumer, 4))
         << QByteArray("601:8:23161001fa007f00");
-    QTest::newRow("expedited download 1 byte")
-        << Show(sdo::InitiateDownload(3, 0x6060, 0, mode, 1)) << QByteArray("603:8:2f60600008000000");
+    QTest::newRow("expedited download 1 byte") << Show(sdo::InitiateDownload(3, 0x6060, 0, mode, 1))
+                                               << QByteArray("603:8:2f60600008000000");
     QTest::newRow("segmented download initiate")
-        << Show(sdo::InitiateDownload(1, 0x2000, 0, seg7, 10)) << QByteArray("601:8:210020000a000000");
-    QTest::newRow("empty value is segmented")
-        << Show(sdo::InitiateDownload(1, 0x2000, 0, seg7, 0)) << QByteArray("601:8:2100200000000000");
+        << Show(sdo::InitiateDownload(1, 0x2000, 0, seg7, 10))
+        << QByteArray("601:8:210020000a000000");
+    QTest::newRow("empty value is segmented") << Show(sdo::InitiateDownload(1, 0x2000, 0, seg7, 0))
+                                              << QByteArray("601:8:2100200000000000");
     QTest::newRow("download segment t0 7 bytes")
         << Show(sdo::DownloadSegment(1, false, seg7, 7, false))
         << QByteArray("601:8:00" + QByteArray("ExoBala").toHex());
     QTest::newRow("download segment t1 last 3 bytes")
-        << Show(sdo::DownloadSegment(1, true, seg3, 3, true)) << QByteArray("601:8:196e636500000000");
-    QTest::newRow("upload segment request t1") << Show(sdo::UploadSegment(2, true))
-                                               << QByteArray("602:8:7000000000000000");
+        << Show(sdo::DownloadSegment(1, true, seg3, 3, true))
+        << QByteArray("601:8:196e636500000000");
+    QTest::newRow("upload segment request t1")
+        << Show(sdo::UploadSegment(2, true)) << QByteArray("602:8:7000000000000000");
     QTest::newRow("client abort") << Show(sdo::Abort(SdoRxCobId(4), 0x2000, 0, 0x06020000))
                                   << QByteArray("604:8:8000200000000206");
     QTest::newRow("expedited upload response")
@@ -114,8 +118,8 @@ class SdoTest : public QObject {
         << QByteArray("585:8:1b6e630000000000");
     QTest::newRow("download response") << Show(sdo::InitiateDownloadResponse(1, 0x1017, 0))
                                        << QByteArray("581:8:6017100000000000");
-    QTest::newRow("download segment response t1") << Show(sdo::DownloadSegmentResponse(1, true))
-                                                  << QByteArray("581:8:3000000000000000");
+    QTest::newRow("download segment response t1")
+        << Show(sdo::DownloadSegmentResponse(1, true)) << QByteArray("581:8:3000000000000000");
   }
   void encodesFrames() {
     QFETCH(QByteArray, frame);
@@ -171,29 +175,33 @@ class SdoTest : public QObject {
     QTest::addColumn<QString>("text");
     QTest::newRow("toggle") << 0x05030000u << "Toggle bit not alternated";
     QTest::newRow("timeout") << 0x05040000u << "SDO protocol timed out";
-    QTest::newRow("command") << 0x05040001u << "Client/server command specifier not valid or unknown";
+    QTest::newRow("command") << 0x05040001u
+                             << "Client/server command specifier not valid or unknown";
     QTest::newRow("write only") << 0x06010001u << "Attempt to read a write only object";
     QTest::newRow("read only") << 0x06010002u << "Attempt to write a read only object";
     QTest::newRow("no object") << 0x06020000u << "Object does not exist in the object dictionary";
     QTest::newRow("not mappable") << 0x06040041u << "Object cannot be mapped to the PDO";
-    QTest::newRow("pdo length") << 0x06040042u
-                                << "Number and length of objects to be mapped would exceed PDO length";
-    QTest::newRow("length too high") << 0x06070012u
-                                     << "Data type does not match, length of service parameter too high";
+    QTest::newRow("pdo length")
+        << 0x06040042u << "Number and length of objects to be mapped would exceed PDO length";
+    QTest::newRow("length too high")
+        << 0x06070012u << "Data type does not match, length of service parameter too high";
     QTest::newRow("no sub-index") << 0x06090011u << "Sub-index does not exist";
-    QTest::newRow("value too high") << 0x06090031u << "Value of parameter written too high (download only)";
+    QTest::newRow("value too high")
+        << 0x06090031u << "Value of parameter written too high (download only)";
     QTest::newRow("general") << 0x08000000u << "General error";
-    QTest::newRow("device state") << 0x08000022u
-                                  << "Data cannot be transferred or stored to the application because "
-                                     "of the present device state";
+    QTest::newRow("device state")
+        << 0x08000022u
+        << "Data cannot be transferred or stored to the application because "
+           "of the present device state";
     QTest::newRow("unknown") << 0x12345678u << "Unknown abort code";
   }
   void abortTexts() {
     QFETCH(uint, code);
     QFETCH(QString, text);
     QCOMPARE(QString::fromStdString(std::string(sdo::AbortCodeText(code))), text);
-    QVERIFY(QString::fromStdString(sdo::DescribeAbort(code)).startsWith(
-        QString("0x%1 ").arg(code, 8, 16, QChar('0')).toUpper().replace("0X", "0x")));
+    QVERIFY(QString::fromStdString(sdo::DescribeAbort(code))
+                .startsWith(
+                    QString("0x%1 ").arg(code, 8, 16, QChar('0')).toUpper().replace("0X", "0x")));
   }
 
   // write a value of every length around the expedited / segment boundaries and read it back
@@ -212,7 +220,9 @@ class SdoTest : public QObject {
     SdoServer server(7, od);
     SdoClient client(7, 100ms);
     std::vector<uint8_t> value(static_cast<std::size_t>(length));
-    for (int i = 0; i < length; ++i) value[i] = static_cast<uint8_t>('a' + i % 26);
+    for (int i = 0; i < length; ++i) {
+      value[i] = static_cast<uint8_t>('a' + i % 26);
+    }
     Exchange w = Run(client, server, client.StartDownload(0x2000, 0, value, BusClock::now()));
     QVERIFY2(w.result.ok, w.result.message.c_str());
     QCOMPARE(w.requests, download_requests);
@@ -264,8 +274,9 @@ class SdoTest : public QObject {
     SdoServer server(7, od);
     SdoClient client(7, 100ms);
     const BusTime t = BusClock::now();
-    const CanFrame first = write ? client.StartDownload(uint16_t(index), uint8_t(sub), Bytes(value), t)
-                                 : client.StartUpload(uint16_t(index), uint8_t(sub), t);
+    const CanFrame first =
+        write ? client.StartDownload(uint16_t(index), uint8_t(sub), Bytes(value), t)
+              : client.StartUpload(uint16_t(index), uint8_t(sub), t);
     Exchange x = Run(client, server, first);
     QVERIFY(!x.result.ok);
     QCOMPARE(x.result.abort_code, abort);
@@ -293,7 +304,7 @@ class SdoTest : public QObject {
       return od.WriteBytes(index, sub, b.data(), b.size());
     };
     QCOMPARE(write(0x1600, 1, 0x607A0020, 4), sdo::kAbortDeviceState);  // PDO still valid
-    QCOMPARE(write(0x1400, 1, 0x80000207, 4), 0u);                       // disable RPDO1
+    QCOMPARE(write(0x1400, 1, 0x80000207, 4), 0u);                      // disable RPDO1
     QCOMPARE(write(0x1600, 1, 0x607A0020, 4), sdo::kAbortDeviceState);  // sub 0 not yet 0
     QCOMPARE(write(0x1600, 0, 0, 1), 0u);
     QCOMPARE(write(0x1600, 1, 0x20010010, 4), sdo::kAbortNoObject);
@@ -306,7 +317,7 @@ class SdoTest : public QObject {
     QCOMPARE(write(0x1600, 0, 3, 1), sdo::kAbortPdoLength);  // 80 bits
     QCOMPARE(write(0x1600, 0, 2, 1), 0u);
     QCOMPARE(write(0x1400, 2, 241, 1), sdo::kAbortValueRange);
-    QCOMPARE(write(0x1400, 1, 0x00000207, 4), 0u);  // enable again
+    QCOMPARE(write(0x1400, 1, 0x00000207, 4), 0u);                     // enable again
     QCOMPARE(write(0x1400, 1, 0x00000208, 4), sdo::kAbortValueRange);  // valid: no new id
   }
 

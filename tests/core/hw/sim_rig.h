@@ -25,17 +25,25 @@ struct SimNodes {
 
   explicit SimNodes(const HwConfig& c, bool with_sensors = true, int skip_drive = -1) {
     for (std::size_t j = 0; j < kExoJointCount; ++j) {
-      if (static_cast<int>(j) == skip_drive) continue;
+      if (static_cast<int>(j) == skip_drive) {
+        continue;
+      }
       drives.push_back(std::make_unique<DriveNode>(DriveNodeParams::FromConfig(c.drives[j])));
     }
     if (with_sensors) {
-      for (const SensorNodeConfig& s : c.sensors) sensors.push_back(std::make_unique<SensorNode>(s));
+      for (const SensorNodeConfig& s : c.sensors) {
+        sensors.push_back(std::make_unique<SensorNode>(s));
+      }
     }
   }
   std::vector<CanParticipant*> Participants() const {
     std::vector<CanParticipant*> out;
-    for (const auto& d : drives) out.push_back(d.get());
-    for (const auto& s : sensors) out.push_back(s.get());
+    for (const auto& d : drives) {
+      out.push_back(d.get());
+    }
+    for (const auto& s : sensors) {
+      out.push_back(s.get());
+    }
     return out;
   }
 };
@@ -45,9 +53,9 @@ inline QStringList Drain(CanOpenMaster& master, QStringList& log) {
   SessionEvent buf[64];
   for (std::size_t n; (n = master.TakeEvents(buf, 64)) > 0;) {
     for (std::size_t i = 0; i < n; ++i) {
-      log << QString("%1 %2").arg(QString::fromUtf8(EventTypeName(buf[i].type).data()),
-                                  QString::fromUtf8(buf[i].Message().data(),
-                                                    static_cast<int>(buf[i].Message().size())));
+      log << QString("%1 %2").arg(
+          QString::fromUtf8(EventTypeName(buf[i].type).data()),
+          QString::fromUtf8(buf[i].Message().data(), static_cast<int>(buf[i].Message().size())));
     }
   }
   return log;
@@ -55,7 +63,9 @@ inline QStringList Drain(CanOpenMaster& master, QStringList& log) {
 
 inline bool Contains(const QStringList& log, const QString& text) {
   for (const QString& s : log) {
-    if (s.contains(text)) return true;
+    if (s.contains(text)) {
+      return true;
+    }
   }
   return false;
 }

@@ -26,7 +26,9 @@ inline int FreeLocalPort() {
       ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0) {
     port = ntohs(a.sin_port);
   }
-  if (fd >= 0) ::close(fd);
+  if (fd >= 0) {
+    ::close(fd);
+  }
   return port;
 }
 

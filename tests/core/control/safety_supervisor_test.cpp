@@ -1,0 +1,122 @@
+#include <QtTest>
+
+#include <cmath>
+#include <limits>
+
+#include "core/control/safety_supervisor.h"
+
+using namespace exo;
+
+namespace {
+// a state at rest in the middle of every exo joint's range, with targets equal to it
+void Neutral(RobotState* s, JointTargets* t) {
+  *s = RobotState{};
+  *t = JointTargets{};
+  for (std::size_t j : kExoJointIndex) {
+    s->q[j] = j == kExoJointIndex[0] || j == kExoJointIndex[1] ? -0.3 : 0.5;
+    t->q[j] = s->q[j];
+  }
+}
+}  // namespace
+
+class SafetySupervisorTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void passesAValidCommand() {
+    SafetySupervisor sup;
+    RobotState s;
+    JointTargets t;
+    Neutral(&s, &t);
+    const JointTargets before = t;
+    const SafetyVerdict v = sup.Check(s, {}, false, &t);
+    QCOMPARE(v.reaction, SafetyReaction::kNone);
+    QVERIFY(t.q == before.q);
+  }
+
+  void reacts_data() {
+    QTest::addColumn<int>("condition");
+    QTest::addColumn<int>("reaction");
+    QTest::addColumn<int>("code");
+    QTest::newRow("non-finite") << 0 << int(SafetyReaction::kHold) << int(kSafetyNonFinite);
+    QTest::newRow("range") << 1 << int(SafetyReaction::kClamped) << int(kSafetyRange);
+    QTest::newRow("force 181 N") << 2 << int(SafetyReaction::kHold) << int(kSafetyForce);
+    QTest::newRow("speed") << 3 << int(SafetyReaction::kStop) << int(kSafetySpeed);
+    QTest::newRow("heartbeat") << 4 << int(SafetyReaction::kStop) << int(kSafetyHeartbeat);
+    QTest::newRow("emcy") << 5 << int(SafetyReaction::kStop) << int(kSafetyEmcy);
+    QTest::newRow("bus") << 6 << int(SafetyReaction::kStop) << int(kSafetyBus);
+  }
+  void reacts() {
+    QFETCH(int, condition);
+    QFETCH(int, reaction);
+    QFETCH(int, code);
+    SafetySupervisor sup;
+    RobotState s;
+    JointTargets t;
+    Neutral(&s, &t);
+    BackendHealth h;
+    const std::size_t knee = kExoJointIndex[static_cast<int>(ExoJoint::kRightKnee)];
+    switch (condition) {
+      case 0: t.q[knee] = std::numeric_limits<double>::quiet_NaN(); break;
+      case 1: t.q[knee] = 2.35; break;  // limit 2.3 (first tick: no rate limit yet)
+      case 2: s.force_n = 181; break;
+      case 3: s.qd[knee] = 8.5; break;
+      case 4: h.heartbeat_lost = true; break;
+      case 5: h.emcy = true; break;
+      case 6: h.bus_error = true; break;
+    }
+    const SafetyVerdict v = sup.Check(s, h, false, &t);
+    QCOMPARE(int(v.reaction), reaction);
+    QCOMPARE(v.code, code);
+    QVERIFY(v.onset);
+    QVERIFY(std::string(v.message).size() > 10);
+    if (reaction >= int(SafetyReaction::kHold)) {
+      for (std::size_t j : kExoJointIndex) {
+        QCOMPARE(t.q[j], s.q[j]);  // hold: the measured position, zero velocity
+        QCOMPARE(t.qd[j], 0.0);
+      }
+    }
+    if (condition == 1) QCOMPARE(t.q[knee], 2.3);
+  }
+
+  void forceExactlyAtThresholdPasses() {
+    SafetySupervisor sup;
+    RobotState s;
+    JointTargets t;
+    Neutral(&s, &t);
+    s.force_n = 180;
+    QCOMPARE(sup.Check(s, {}, false, &t).reaction, SafetyReaction::kNone);
+  }
+
+  void rateLimitsSteps() {
+    SafetySupervisor sup;
+    RobotState s;
+    JointTargets t;
+    Neutral(&s, &t);
+    QCOMPARE(sup.Check(s, {}, false, &t).reaction, SafetyReaction::kNone);
+    const std::size_t hip = kExoJointIndex[0];
+    const double last = t.q[hip];
+    t.q[hip] = last - 0.5;  // a 0.5 rad jump in one tick; the limit is 0.1 rad
+    const SafetyVerdict v = sup.Check(s, {}, false, &t);
+    QCOMPARE(v.reaction, SafetyReaction::kClamped);
+    QCOMPARE(v.code, int(kSafetyRate));
+    QVERIFY(std::abs(t.q[hip] - (last - 0.1)) < 1e-12);
+    // the same condition next tick is not a new onset
+    t.q[hip] -= 0.5;
+    QVERIFY(!sup.Check(s, {}, false, &t).onset);
+  }
+
+  void stopsAfterRepeatedOverruns() {
+    SafetySupervisor sup;
+    RobotState s;
+    JointTargets t;
+    Neutral(&s, &t);
+    QCOMPARE(sup.Check(s, {}, true, &t).reaction, SafetyReaction::kNone);
+    QCOMPARE(sup.Check(s, {}, true, &t).reaction, SafetyReaction::kNone);
+    QCOMPARE(sup.Check(s, {}, true, &t).reaction, SafetyReaction::kStop);
+    sup.Reset();
+    QCOMPARE(sup.Check(s, {}, true, &t).reaction, SafetyReaction::kNone);
+  }
+};
+
+QTEST_APPLESS_MAIN(SafetySupervisorTest)
+#include "safety_supervisor_test.moc"

@@ -163,10 +163,13 @@ class CanopenVirtualcanTest : public QObject {
     auto next = Clock::now();
     const std::array<double, kExoJointCount> a = {-0.4, -0.3, 0.5, 0.7};
     // the actual reported now answers the target written 2 SYNC periods ago (one period to the
-    // drive, one back); this thread is not phase-locked to SYNC, so allow 1..3 periods
+    // drive, one back). This thread and the bus threads are not phase-locked and may be
+    // descheduled on a loaded machine, so the check is a bounded lag (best match within 1..8
+    // periods) plus the amplitude reached; exact tracking is canopen_memory_test's.
     std::vector<std::array<double, kExoJointCount>> sent;
     double worst = 0;
-    const int ticks = 150;  // 3 s
+    std::array<double, kExoJointCount> extreme{};
+    const int ticks = 150;  // 3 s: 0 -> a -> 0 -> a
     for (int k = 0; k < ticks; ++k) {
       const double t = k * std::chrono::duration<double>(period).count();
       std::array<double, kExoJointCount> q{}, qd{};
@@ -176,21 +179,27 @@ class CanopenVirtualcanTest : public QObject {
       }
       rig.master.WriteTargets(q, qd);
       sent.push_back(q);
-      if (k > 50) {
-        const JointActuals now = rig.master.LatestActuals();
-        for (std::size_t j = 0; j < kExoJointCount; ++j) {
-          double e = 1e9;
-          for (int lag = 1; lag <= 3; ++lag) {
-            e = std::min(e, std::abs(now.drive[j].position_rad - sent[k - lag][j]));
-          }
-          worst = std::max(worst, e);
+      const JointActuals now = rig.master.LatestActuals();
+      for (std::size_t j = 0; j < kExoJointCount; ++j) {
+        if (std::abs(now.drive[j].position_rad) > std::abs(extreme[j])) {
+          extreme[j] = now.drive[j].position_rad;
         }
+        if (k <= 50) continue;
+        double e = 1e9;
+        for (int lag = 1; lag <= 8; ++lag) {
+          e = std::min(e, std::abs(now.drive[j].position_rad - sent[k - lag][j]));
+        }
+        worst = std::max(worst, e);
       }
       next += period;
       std::this_thread::sleep_until(next);
     }
     qInfo("max tracking error over virtualcan: %.4f rad (peak speed 1.1 rad/s)", worst);
-    QVERIFY2(worst < 0.08, qPrintable(QString("tracking error %1 rad").arg(worst)));
+    QVERIFY2(worst < 0.05, qPrintable(QString("tracking error %1 rad").arg(worst)));
+    for (std::size_t j = 0; j < kExoJointCount; ++j) {
+      QVERIFY2(extreme[j] / a[j] > 0.9,
+               qPrintable(QString("joint %1 reached %2").arg(j).arg(extreme[j])));
+    }
     // hold the last set-point: the drives settle on it
     const JointActuals held = rig.master.LatestActuals();
     const auto settled = WaitFor(

@@ -43,7 +43,7 @@ RewardCurve ReadRewardCurve(const std::string& csv_path, const std::string& labe
 
 void WriteRewardPlot(const std::vector<RewardCurve>& curves, const std::string& png_path,
                      const std::string& title) {
-  const int w = 900, h = 500, left = 70, right = 20, top = 40, bottom = 50;
+  const int w = 900, h = 500, left = 70, right = 45, top = 40, bottom = 50;
   QImage image(w, h, QImage::Format_RGB32);
   image.fill(Qt::white);
   QPainter p(&image);

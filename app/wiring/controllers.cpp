@@ -3,10 +3,12 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/control/admittance_controller.h"
+
 namespace exo::app {
 
 const std::vector<std::string>& ControllerNames() {
-  static const std::vector<std::string> names = {"position", "bdmg"};
+  static const std::vector<std::string> names = {"position", "admittance", "bdmg"};
   return names;
 }
 
@@ -23,7 +25,8 @@ ControllerSet MakeControllers(const std::string& name, const std::optional<std::
   if (!known) throw std::invalid_argument("unknown controller '" + name + "'; known: " + list);
 
   const std::string path = model_path.value_or(DefaultBdmgModelPath());
-  const bool needs_policy = name != "position" || wearer == WearerChoice::kBdmg;
+  const bool needs_policy =
+      (name != "position" && name != "admittance") || wearer == WearerChoice::kBdmg;
   const bool policy_available = model_path.has_value() || std::filesystem::exists(path);
   ControllerSet set;
   if (needs_policy || (wearer == WearerChoice::kAuto && policy_available)) {
@@ -40,6 +43,8 @@ ControllerSet MakeControllers(const std::string& name, const std::optional<std::
   }
   if (name == "position") {
     set.controller = std::make_unique<PositionController>();
+  } else if (name == "admittance") {
+    set.controller = std::make_unique<AdmittanceController>();
   } else if (name == "bdmg") {
     set.controller = std::make_unique<BdmgController>(set.policy);
   }

@@ -124,6 +124,7 @@ class CanopenMemoryTest : public QObject {
         }
       }
     }
+    qInfo("max tracking error (command vs latest actual): %.4f rad", worst);
     QVERIFY2(worst < 0.08, qPrintable(QString("tracking error %1 rad").arg(worst)));
     // hold: converge onto the last target
     const std::array<double, kExoJointCount> hold = {-0.1, 0.2, 0.9, 0.05};

@@ -1,0 +1,185 @@
+// exobalance-cli simulate as a user runs it (QProcess): usage errors exit 2 and name what is
+// wrong, a valid run prints the JSON contract (app/cli/json_output.h), --frames writes PNGs.
+#include <QDir>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include <cmath>
+
+namespace {
+
+struct Result {
+  int code = -1;
+  QString out, err;
+};
+
+Result Cli(const QStringList& args, int timeout_ms = 120000) {
+  QProcess p;
+  p.start(QStringLiteral(EXO_CLI), args);
+  if (!p.waitForStarted(10000)) return {-2, {}, "did not start: " + p.errorString()};
+  p.closeWriteChannel();  // stdin at EOF: nothing may wait for input
+  if (!p.waitForFinished(timeout_ms)) {
+    p.kill();
+    p.waitForFinished();
+    return {-3, {}, "timed out"};
+  }
+  Result r;
+  r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -4;
+  r.out = QString::fromUtf8(p.readAllStandardOutput());
+  r.err = QString::fromUtf8(p.readAllStandardError());
+  return r;
+}
+
+QString Describe(const Result& r) {
+  return QString("exit %1\nstdout: %2\nstderr: %3").arg(r.code).arg(r.out.left(2000), r.err.left(2000));
+}
+
+QString WriteFile(const QTemporaryDir& dir, const QString& name, const QByteArray& text) {
+  const QString path = dir.filePath(name);
+  QFile f(path);
+  if (f.open(QIODevice::WriteOnly)) f.write(text);
+  return path;
+}
+
+// a fresh directory under the test tree's scratch folder (CTest sets EXO_TEST_TMP)
+QString ScratchTemplate() {
+  const QString base = qEnvironmentVariable("EXO_TEST_TMP", QDir::tempPath());
+  QDir().mkpath(base);
+  return QDir(base).filePath("cli-test-XXXXXX");
+}
+
+bool IsNumber(const QJsonValue& v) { return v.isDouble() && std::isfinite(v.toDouble()); }
+
+}  // namespace
+
+class CliTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() {
+    QVERIFY2(QFile::exists(QStringLiteral(EXO_CLI)), EXO_CLI);
+    QVERIFY(tmp_.isValid());
+  }
+
+  void usageErrorsExitTwo_data() {
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QStringList>("mentions");
+    const QString bad_protocol =
+        WriteFile(tmp_, "bad_protocol.json",
+                  R"({"name": "p", "events": [{"trigger": {"type": "time", "at_s": 1}, "segment": "right_thigh",
+                      "magnitude_n": 5000}]})");
+    const QString broken_json = WriteFile(tmp_, "broken.json", R"({"name": "p", "events": [)");
+    QTest::newRow("unknown controller") << QStringList{"simulate", "--controller", "telepathy", "--seconds", "1"}
+                                        << QStringList{"telepathy", "position"};
+    QTest::newRow("missing protocol file") << QStringList{"simulate", "--protocol", "/nonexistent/p.json"}
+                                           << QStringList{"/nonexistent/p.json"};
+    QTest::newRow("invalid protocol") << QStringList{"simulate", "--protocol", bad_protocol, "--seconds", "1"}
+                                      << QStringList{"magnitude_n", "event 0", bad_protocol};
+    QTest::newRow("protocol not JSON") << QStringList{"simulate", "--protocol", broken_json}
+                                       << QStringList{broken_json, "JSON"};
+    QTest::newRow("seconds 0") << QStringList{"simulate", "--seconds", "0"} << QStringList{"--seconds", "0"};
+    QTest::newRow("seconds too long") << QStringList{"simulate", "--seconds", "1e9"} << QStringList{"--seconds"};
+    QTest::newRow("seconds not a number") << QStringList{"simulate", "--seconds", "abc"} << QStringList{"--seconds", "abc"};
+    QTest::newRow("friction too high") << QStringList{"simulate", "--friction", "9"} << QStringList{"--friction", "9"};
+    QTest::newRow("friction too low") << QStringList{"simulate", "--friction", "0.01"} << QStringList{"--friction"};
+    QTest::newRow("unknown option") << QStringList{"simulate", "--speed", "3"} << QStringList{"--speed"};
+    QTest::newRow("option without value") << QStringList{"simulate", "--seconds"} << QStringList{"--seconds"};
+    QTest::newRow("unknown command") << QStringList{"fly"} << QStringList{"fly"};
+    QTest::newRow("no command") << QStringList{} << QStringList{"usage"};
+  }
+  void usageErrorsExitTwo() {
+    QFETCH(QStringList, args);
+    QFETCH(QStringList, mentions);
+    const Result r = Cli(args);
+    QVERIFY2(r.code == 2, qPrintable(Describe(r)));
+    QVERIFY2(r.out.trimmed().isEmpty(), qPrintable(Describe(r)));  // errors go to stderr
+    for (const QString& m : mentions) {
+      QVERIFY2(r.err.contains(m), qPrintable(QString("stderr does not name '%1'\n%2").arg(m, Describe(r))));
+    }
+  }
+
+  void simulatePrintsTheJsonContract() {
+    const Result r = Cli({"simulate", "--controller", "position", "--seconds", "1", "--json"});
+    QVERIFY2(r.code == 0, qPrintable(Describe(r)));
+    QJsonParseError error;
+    const QJsonDocument doc = QJsonDocument::fromJson(r.out.toUtf8(), &error);
+    QVERIFY2(error.error == QJsonParseError::NoError && doc.isObject(), qPrintable(error.errorString() + "\n" + r.out));
+    const QJsonObject j = doc.object();
+    for (const char* key : {"seconds_simulated", "distance_m", "fell", "gait_cycles", "zmp_support_pct",
+                            "tracking_error_rad", "peak_interaction_force_n", "realtime_factor"}) {
+      QVERIFY2(j.contains(key), key);
+    }
+    const double seconds = j["seconds_simulated"].toDouble();
+    QVERIFY(IsNumber(j["seconds_simulated"]) && seconds > 0 && seconds <= 1.0 + 1e-9);
+    QVERIFY(j["fell"].isBool());
+    // the session stops at a fall; otherwise it runs the whole second
+    if (!j["fell"].toBool()) QVERIFY(std::abs(seconds - 1.0) < 0.021);
+    QVERIFY(IsNumber(j["distance_m"]));
+    QVERIFY(IsNumber(j["gait_cycles"]) && j["gait_cycles"].toDouble() >= 0 &&
+            j["gait_cycles"].toDouble() == std::floor(j["gait_cycles"].toDouble()));
+    QVERIFY(IsNumber(j["peak_interaction_force_n"]) && j["peak_interaction_force_n"].toDouble() == 0);  // no protocol
+    QVERIFY(IsNumber(j["realtime_factor"]) && j["realtime_factor"].toDouble() > 0);
+    // Table 11's support domains: nested, so the shares never decrease with k
+    const QJsonObject pct = j["zmp_support_pct"].toObject();
+    QCOMPARE(pct.size(), 5);
+    double previous = 0;
+    for (const char* k : {"20", "40", "60", "80", "100"}) {
+      QVERIFY2(IsNumber(pct[k]), k);
+      const double v = pct[k].toDouble();
+      QVERIFY2(v >= previous - 1e-9 && v <= 100, qPrintable(QString("%1: %2").arg(k).arg(v)));
+      previous = v;
+    }
+    const QJsonObject err = j["tracking_error_rad"].toObject();
+    QCOMPARE(err.size(), 4);
+    for (const char* k : {"right_hip", "left_hip", "right_knee", "left_knee"}) {
+      QVERIFY2(IsNumber(err[k]) && err[k].toDouble() >= 0 && err[k].toDouble() < 3, k);
+    }
+    // the same seed and options give the same session
+    const Result again = Cli({"simulate", "--controller", "position", "--seconds", "1", "--json"});
+    QVERIFY2(again.code == 0, qPrintable(Describe(again)));
+    QJsonObject a = QJsonDocument::fromJson(again.out.toUtf8()).object(), b = j;
+    a.remove("realtime_factor");
+    b.remove("realtime_factor");
+    QCOMPARE(a, b);
+  }
+
+  void protocolForcesReachTheSession() {
+    const QString protocol = WriteFile(tmp_, "strap.json", R"({"name": "strap", "events": [
+        {"trigger": {"type": "time", "at_s": 0.1}, "segment": "right_thigh", "kind": "interaction",
+         "magnitude_n": 60, "direction": [0, 0, -1]}]})");
+    const Result r = Cli({"simulate", "--controller", "position", "--seconds", "0.5", "--protocol", protocol, "--json"});
+    QVERIFY2(r.code == 0, qPrintable(Describe(r)));
+    const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    const double peak = j["peak_interaction_force_n"].toDouble();
+    QVERIFY2(peak > 20 && peak < 300, qPrintable(QString::number(peak)));
+  }
+
+  void framesAreWrittenAsPng() {
+    QTemporaryDir frames(tmp_.filePath("frames-XXXXXX"));
+    QVERIFY(frames.isValid());
+    const Result r = Cli({"simulate", "--controller", "position", "--seconds", "0.3", "--frames", frames.path(), "--json"});
+    QVERIFY2(r.code == 0, qPrintable(Describe(r)));
+    const QStringList files = QDir(frames.path()).entryList({"*.png"}, QDir::Files, QDir::Name);
+    QVERIFY2(files.size() >= 2, qPrintable(QString("%1 PNG files\n%2").arg(files.size()).arg(Describe(r))));
+    for (const QString& name : files) {
+      QFile f(QDir(frames.path()).filePath(name));
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      const QByteArray head = f.read(8);
+      QVERIFY2(head == QByteArray("\x89PNG\r\n\x1a\n", 8), qPrintable(name));
+      QVERIFY(f.size() > 1000);  // a picture, not an empty file
+    }
+    // the JSON lists what it wrote
+    const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    QCOMPARE(j["frames"].toArray().size(), files.size());
+  }
+
+ private:
+  QTemporaryDir tmp_{ScratchTemplate()};
+};
+
+QTEST_GUILESS_MAIN(CliTest)
+#include "cli_test.moc"

@@ -1,0 +1,1 @@
+exo_add_bench(sim_bench sim_bench.cpp exo::sim)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/control/observation.h"
 #include "core/sim/exo_simulation.h"
 #include "core/sim/protocol.h"
 #include "tests/core/sim/sim_test_support.h"
@@ -88,6 +89,7 @@ class ProtocolTest : public QObject {
       }
     }
     if (files.empty()) QSKIP("resources/protocols/ holds no protocol yet");
+    qInfo("%zu shipped protocols", files.size());
     for (const std::string& f : files) {
       Protocol p;
       try {
@@ -103,6 +105,90 @@ class ProtocolTest : public QObject {
       s.Reset(1);
       QCOMPARE(s.Events().size(), p.events.size());
     }
+  }
+
+  // paper §6: Experiments 1 and 2 load the right thigh centre with about 60 N downward when
+  // the right hip has flexed about 0.15 / 0.45 rad; Test 2 has five random 30-60 N forces at
+  // thigh and shank centres
+  void shippedExperimentsFollowThePaper_data() {
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<double>("flexion");
+    QTest::newRow("Experiment 1") << "experiment1.json" << 0.15;
+    QTest::newRow("Experiment 2") << "experiment2.json" << 0.45;
+  }
+  void shippedExperimentsFollowThePaper() {
+    QFETCH(QString, file);
+    QFETCH(double, flexion);
+    const std::string path = kProtocolDir + "/" + file.toStdString();
+    if (!std::filesystem::exists(path)) QSKIP("protocol not shipped yet");
+    const Protocol p = Protocol::Load(path);
+    QCOMPARE(p.events.size(), std::size_t{1});
+    const PerturbationEvent& e = p.events[0];
+    QCOMPARE(e.trigger, TriggerType::kJointAngle);
+    QCOMPARE(e.joint, ExoJoint::kRightHip);
+    QCOMPARE(e.flexion_rad, flexion);
+    QVERIFY(e.rising);
+    QCOMPARE(e.kind, PerturbationKind::kInteraction);
+    QCOMPARE(e.segments, std::vector<Segment>{Segment::kRightThigh});
+    QCOMPARE(e.magnitude_lo_n, 60.0);
+    QVERIFY((e.direction - Eigen::Vector3d(0, 0, -1)).norm() < 1e-12);
+  }
+
+  void shippedTest2FollowsThePaper() {
+    const std::string path = kProtocolDir + "/test2.json";
+    if (!std::filesystem::exists(path)) QSKIP("protocol not shipped yet");
+    const Protocol p = Protocol::Load(path);
+    QCOMPARE(p.events.size(), std::size_t{5});
+    for (const PerturbationEvent& e : p.events) {
+      QCOMPARE(e.kind, PerturbationKind::kInteraction);
+      QCOMPARE(e.magnitude_lo_n, 30.0);
+      QCOMPARE(e.magnitude_hi_n, 60.0);
+      QCOMPARE(e.segments.size(), std::size_t{4});
+    }
+  }
+
+  // Experiment 1 in the walking simulation: it fires as the right hip flexes through 0.15 rad
+  // and the downward force on the raised thigh pushes it back (F_x < 0 along the arc). The
+  // session starts 0.08 cycles before the reference's own rising crossing, while the model is
+  // still upright (under position control it topples within a second, and on a pelvis pitched
+  // forward by 50 degrees "downward" no longer points backward along the arc).
+  void experiment1FiresOnTheRisingHip() {
+    const std::string path = kProtocolDir + "/experiment1.json";
+    if (!std::filesystem::exists(path)) QSKIP("protocol not shipped yet");
+    const auto gait = test::WalkingGait();
+    const auto flexion = [&](double phase) {
+      return ClinicalFlexion(ExoJoint::kRightHip, gait->At(phase).q[kExoJointIndex[0]]);
+    };
+    double crossing = -1;
+    for (int i = 0; i < 1000 && crossing < 0; ++i) {
+      if (flexion(i / 1000.0) < 0.15 && flexion((i + 1) / 1000.0) >= 0.15) crossing = i / 1000.0;
+    }
+    QVERIFY(crossing >= 0);
+    ExoSimulation sim(SimConfig{}, gait);
+    sim.SetProtocol(Protocol::Load(path), 1);
+    sim.Reset(crossing - 0.08);
+    JointTargets t;
+    double previous = flexion(crossing - 0.08);
+    int fires = 0;
+    for (int k = 0; k < 60 && !sim.Fallen(); ++k) {
+      // the scheduler sees the state each step starts from: it fires on the first step that
+      // starts at or above 0.15 rad after one that started below
+      const double now = sim.ExoFlexion()[static_cast<int>(ExoJoint::kRightHip)];
+      ReferenceTargets(sim.Reference(), &t);
+      sim.Step(t);
+      if (sim.FiredCount()) {
+        ++fires;
+        QVERIFY2(k > 0 && previous < 0.15 && now >= 0.15, qPrintable(QString("%1 -> %2 rad").arg(previous).arg(now)));
+        QVERIFY(sim.Interaction().Active());
+        QCOMPARE(sim.Interaction().Leg(), ForceLeg::kRightThigh);
+        const double fx = sim.Interaction().LocalForce().x();
+        QVERIFY2(fx < -30 && fx > -90, qPrintable(QString("F_x %1 N").arg(fx)));
+        QVERIFY2(sim.PelvisRotation()(2, 2) > 0.95, "the pelvis is no longer upright");
+        QVERIFY(sim.Scheduler().Events()[0].fired);
+      }
+      previous = now;
+    }
+    QCOMPARE(fires, 1);
   }
 
   void parsesEveryField() {

@@ -7,3 +7,6 @@ exo_add_test(canopen_memory_test SOURCES canopen_memory_test.cpp LIBS exo::hw LA
 # real frames over Qt's virtualcan plugin; each run takes its own free TCP port
 exo_add_test(canopen_virtualcan_test SOURCES canopen_virtualcan_test.cpp LIBS exo::hw
   LABELS "hw;virtualcan" TIMEOUT 60)
+# the CAN session backend against the simulators over virtualcan (real frames, own free port)
+exo_add_test(can_backend_test SOURCES can_backend_test.cpp LIBS exo::hw exo::session
+  LABELS "hw;virtualcan" TIMEOUT 180)

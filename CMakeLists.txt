@@ -28,16 +28,24 @@ add_compile_definitions(EXO_RESOURCE_DIR="${CMAKE_SOURCE_DIR}/resources")
 include(cmake/ExoTest.cmake)
 enable_testing()
 
-# one target per folder; the order follows the dependency rule of DESIGN.md
+# one target per folder; the order follows the dependency rule of DESIGN.md (ui/report is its
+# own target, exo_ui_report, next to the GUI's ui/)
 set(EXO_FOLDERS
   core/geometry core/render core/gait core/nn core/control core/sim core/learn core/metrics core/session core/hw
-  database ui app)
+  database ui/report ui app)
 foreach(folder IN LISTS EXO_FOLDERS)
+  if(folder STREQUAL "ui/report" AND EXISTS ${CMAKE_SOURCE_DIR}/ui/CMakeLists.txt)
+    continue()  # the GUI's ui/CMakeLists.txt adds its report subdirectory itself
+  endif()
   if(EXISTS ${CMAKE_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()
 endforeach()
 
+# tests mirror EXO_FOLDERS; tests/ui adds tests/ui/report itself once it exists
+if(EXISTS ${CMAKE_SOURCE_DIR}/tests/ui/CMakeLists.txt)
+  list(REMOVE_ITEM EXO_FOLDERS ui/report)
+endif()
 add_subdirectory(tests)
 if(benchmark_FOUND)
   add_subdirectory(bench)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/cli/cli_args.h"
+#include "app/cli/clinic_commands.h"
 #include "app/cli/commands.h"
 
 namespace {
@@ -15,7 +16,12 @@ const char* kUsage =
     "  simulate --controller position|bdmg [--protocol FILE] [--seconds S] [--seed N]\n"
     "           [--friction F] [--frames DIR] [--json] [--model FILE] [--bws SHARE]\n"
     "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--json]\n"
-    "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL]\n";
+    "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL]\n"
+    "  patient add --db FILE --code C --name N --birth-year Y --sex female|male|other --height-m H --weight-kg W [--thigh-m L --shank-m L --diagnosis T --affected-side left|right|both|none --notes T --by WHO --json] | patient list --db FILE [--json]\n"
+    "  protocol import --db FILE --file JSON [--by WHO --json] | protocol list --db FILE [--json]\n"
+    "  session run --db FILE --controller position|admittance|bdmg [--patient CODE --protocol NAME|FILE --seconds S | --cycles N --seed N --friction F --bws SHARE --phase P --by WHO --notes T --realtime --json --backend sim --model FILE --wearer auto|reference|bdmg] | session list --db FILE [--patient CODE --json] | session show --db FILE --id N [--json]\n"
+    "  report --db FILE --sessions 1,2,3 [--span 0.6:3.5] --pdf OUT.pdf --csv OUT.csv\n"
+    "  export --db FILE --session N --format csv|json [--degrees] --out FILE\n";
 
 }  // namespace
 
@@ -27,7 +33,12 @@ int main(int argc, char** argv) {
   const std::string command = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
   const std::map<std::string, int (*)(const std::vector<std::string>&)> commands = {
-      {"simulate", exo::cli::Simulate}, {"evaluate", exo::cli::Evaluate}, {"train", exo::cli::Train}};
+      {"simulate", exo::cli::Simulate}, {"evaluate", exo::cli::Evaluate}, {"train", exo::cli::Train},
+      {"patient", exo::cli::PatientCommand},
+      {"protocol", exo::cli::ProtocolCommand},
+      {"session", exo::cli::SessionCommand},
+      {"report", exo::cli::ReportCommand},
+      {"export", exo::cli::ExportCommand}};
   if (command == "--help" || command == "help") {
     std::cout << kUsage;
     return 0;

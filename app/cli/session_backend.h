@@ -1,0 +1,61 @@
+#pragma once
+// The one place where `session run` chooses what the session runs against (--backend). Today:
+// "sim" (MuJoCo, app/wiring/simulated_session). The CAN backend (--backend can --can-plugin
+// --can-interface) is added here: ChooseBackend parses its options, RunOnBackend runs it.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/cli/cli_args.h"
+#include "app/wiring/controllers.h"
+#include "core/gait/reference_gait.h"
+#include "core/metrics/session_metrics.h"
+#include "core/session/sample_sink.h"
+#include "core/session/session_runner.h"
+#include "core/sim/protocol.h"
+#include "database/records.h"
+
+namespace exo::cli {
+
+/// Code of the kInfo event `session run` records at t = 0 with the run's settings that the
+/// session parameters do not hold; its value is the start phase of the reference in [0, 1).
+inline constexpr int32_t kRunSettingsEventCode = 0x5E55;
+
+/// A backend chosen from the command line.
+struct BackendChoice {
+  std::string name = "sim";                   ///< --backend value
+  SessionMode mode = SessionMode::kSimulation;  ///< what the session record says
+};
+
+/// Parses --backend (default "sim"). UsageError naming the value when unknown or unavailable.
+BackendChoice ChooseBackend(const Args& args);
+
+/// What to run.
+struct RunRequest {
+  std::string controller;
+  std::optional<std::string> model_path;
+  app::WearerChoice wearer = app::WearerChoice::kAuto;
+  std::optional<Protocol> protocol;
+  SessionConfig session;
+  double friction = 1.0;
+  double body_weight_support = 0;  ///< share of m g, [0, 0.5]
+  uint64_t seed = 1;
+};
+
+/// How it went.
+struct RunResult {
+  SessionOutcome outcome = SessionOutcome::kRunning;
+  SessionMetrics metrics;
+  double seconds = 0;       ///< session time reached, s
+  double wall_seconds = 0;  ///< wall-clock time of the run, s
+};
+
+/// Runs `request` on `backend` on this thread, streaming into `sinks`. Throws what the parts
+/// throw (std::invalid_argument for settings out of range).
+RunResult RunOnBackend(const BackendChoice& backend, const RunRequest& request,
+                       std::shared_ptr<const ReferenceGait> gait, std::vector<SampleSink*> sinks);
+
+}  // namespace exo::cli

@@ -1,0 +1,408 @@
+// exobalance-cli session run --db FILE [--patient CODE] [--protocol NAME|FILE] --controller NAME
+//     [--seconds S | --cycles N] [--seed N] [--friction F] [--bws SHARE] [--phase P] [--by WHO]
+//     [--notes TEXT] [--realtime] [--json] [--backend sim] [--model FILE]
+//     [--wearer auto|reference|bdmg]
+// exobalance-cli session list --db FILE [--patient CODE] [--json]
+// exobalance-cli session show --db FILE --id N [--json]
+//
+// A run plans the session with its parameters, records it through the SqliteRecorder (which
+// marks it running and holds its run lock), stores the metrics and marks it completed — also when
+// the wearer fell (the session ended by its own rule; the fall is in its events and metrics) —
+// or aborted (operator stop, emergency stop, backend fault, an error while running).
+
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "app/cli/clinic_commands.h"
+#include "app/cli/clinic_support.h"
+#include "app/cli/session_backend.h"
+#include "core/sim/mujoco_handles.h"
+#include "core/metrics/metric_values.h"
+#include "database/metric_repository.h"
+#include "database/patient_repository.h"
+#include "database/protocol_repository.h"
+#include "database/sample_repository.h"
+#include "database/session_repository.h"
+#include "database/sqlite_recorder.h"
+#include "database/validation.h"
+
+namespace exo::cli {
+namespace {
+
+app::WearerChoice ParseWearerOption(const std::string& w) {
+  if (w == "auto") return app::WearerChoice::kAuto;
+  if (w == "reference") return app::WearerChoice::kReference;
+  if (w == "bdmg") return app::WearerChoice::kBdmg;
+  throw UsageError("--wearer must be auto, reference or bdmg, got '" + w + "'");
+}
+
+struct ResolvedProtocol {
+  std::optional<int64_t> id;
+  std::optional<Protocol> protocol;
+  std::string name;
+  bool imported = false;
+};
+
+// a stored protocol by name, else a file (imported when the database lacks it)
+ResolvedProtocol ResolveProtocol(const Database& db, const std::string& ref,
+                                 const std::string& who) {
+  ProtocolRepository repo(db);
+  ResolvedProtocol r;
+  if (auto stored = repo.FindByName(ref)) {
+    r.id = stored->id;
+    r.name = stored->name;
+    try {
+      r.protocol = Protocol::FromJson(stored->json, "'" + stored->name + "' in " + db.path());
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    return r;
+  }
+  std::ifstream in(ref, std::ios::binary);
+  if (!in) {
+    throw UsageError("--protocol '" + ref + "' is neither a protocol in " + db.path() +
+                     " (see 'protocol list') nor a readable file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  Protocol p;
+  try {
+    p = Protocol::FromJson(text.str(), ref);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  r.protocol = p;
+  r.name = p.name;
+  if (auto stored = repo.FindByName(p.name)) {
+    bool same = stored->json == text.str();
+    if (!same) {
+      try {
+        same = Protocol::FromJson(stored->json).ToJson() == p.ToJson();
+      } catch (const std::invalid_argument&) {
+        same = false;
+      }
+    }
+    if (!same) {
+      throw UsageError("protocol file '" + ref + "' is named '" + p.name + "', but " + db.path() +
+                       " holds a different protocol of that name; rename it and import it");
+    }
+    r.id = stored->id;
+    return r;
+  }
+  ProtocolRecord record = ToProtocolRecord(p, text.str());
+  try {
+    ValidateProtocol(record);
+    r.id = repo.Add(record, who);
+  } catch (const ValidationError& e) {
+    throw UsageError(std::string("protocol file ") + ref + ": " + e.what());
+  }
+  r.imported = true;
+  return r;
+}
+
+nlohmann::json MetricsJson(const std::vector<MetricValue>& metrics) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const MetricValue& m : metrics) j[m.name] = {{"value", m.value}, {"unit", m.unit}};
+  return j;
+}
+
+double MetricOr(const std::vector<MetricValue>& metrics, const std::string& name, double fallback) {
+  for (const MetricValue& m : metrics) {
+    if (m.name == name) return m.value;
+  }
+  return fallback;
+}
+
+int Run(const std::vector<std::string>& argv) {
+  const Args args(argv,
+                  {"db", "patient", "protocol", "controller", "seconds", "cycles", "seed",
+                   "friction", "bws", "phase", "by", "notes", "backend", "model", "wearer"},
+                  {"realtime", "json"});
+  // --- every input checked before anything is written ---
+  const std::string who = Actor(args);
+  const BackendChoice backend = ChooseBackend(args);
+  RunRequest request;
+  if (!args.Has("controller")) throw UsageError("--controller NAME is required");
+  request.controller = args.String("controller", "");
+  {
+    bool known = false;
+    std::string list;
+    for (const std::string& n : app::ControllerNames()) {
+      known |= n == request.controller;
+      list += (list.empty() ? "" : ", ") + n;
+    }
+    if (!known) {
+      throw UsageError("unknown controller '" + request.controller + "'; known: " + list);
+    }
+  }
+  request.model_path = args.Optional("model");
+  request.wearer = ParseWearerOption(args.String("wearer", "auto"));
+  if (args.Has("seconds") && args.Has("cycles")) {
+    throw UsageError("give either --seconds or --cycles, not both");
+  }
+  SessionParams params;
+  params.controller = request.controller;
+  params.mode = backend.mode;
+  if (args.Has("cycles")) {
+    const int cycles = static_cast<int>(args.Integer("cycles", 1, 1, limits::kMaxGaitCycles));
+    request.session.duration_s = 0;
+    request.session.gait_cycles = cycles;
+    params.gait_cycles = cycles;
+  } else {
+    const double seconds = args.Number("seconds", 10, 0.02, limits::kMaxDurationS);
+    request.session.duration_s = seconds;
+    params.duration_s = seconds;
+  }
+  request.session.start_phase = args.Number("phase", 0, 0, 0.999999);
+  request.session.realtime = args.Flag("realtime");
+  request.seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
+  request.friction = args.Number("friction", 1.0, limits::kMinFriction, limits::kMaxFriction);
+  request.body_weight_support = args.Number("bws", 0.0, 0.0, 0.5);
+  params.seed = request.seed;
+  params.friction = request.friction;
+  params.body_weight_support_pct = 100.0 * request.body_weight_support;
+  std::shared_ptr<const ReferenceGait> gait;
+  std::string wearer_name;
+  try {
+    gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
+    params.walking_speed_mps = std::min(gait->Speed(), limits::kMaxWalkingSpeedMps);
+    ValidateSessionParams(params);
+    // builds the controllers once now, so a missing model is refused before anything is written
+    const app::ControllerSet set =
+        app::MakeControllers(request.controller, request.model_path, request.wearer);
+    wearer_name = std::string(set.wearer->Name());
+  } catch (const ValidationError& e) {
+    throw UsageError(e.what());
+  } catch (const std::exception& e) {
+    throw UsageError(e.what());
+  }
+  auto db = OpenDatabase(args, /*may_create=*/false);
+  SessionPlan plan;
+  plan.params = params;
+  plan.notes = args.String("notes", "");
+  std::string patient_code;
+  if (auto code = args.Optional("patient")) {
+    const Patient p = RequirePatient(*db, *code);
+    plan.patient_id = p.id;
+    patient_code = p.code;
+  }
+  ResolvedProtocol protocol;
+  if (auto ref = args.Optional("protocol")) {
+    protocol = ResolveProtocol(*db, *ref, who);
+    plan.protocol_id = protocol.id;
+    request.protocol = protocol.protocol;
+  }
+
+  // --- plan, record, run ---
+  SessionRepository sessions(*db);
+  int64_t id = 0;
+  try {
+    id = sessions.CreatePlanned(plan, who);
+  } catch (const ValidationError& e) {
+    throw UsageError(e.what());
+  }
+  SqliteRecorder recorder(*args.Optional("db"), id, who);  // planned -> running, run lock held
+  {
+    std::ostringstream settings;
+    settings << std::fixed << std::setprecision(4) << "run settings: backend " << backend.name
+             << ", wearer " << wearer_name << ", start phase " << request.session.start_phase
+             << (request.session.realtime ? ", realtime" : ", batch");
+    recorder.PushEvent(SessionEvent::Make(0, EventType::kInfo, settings.str(),
+                                          kRunSettingsEventCode, request.session.start_phase));
+  }
+  RunResult result;
+  try {
+    result = RunOnBackend(backend, request, gait, {&recorder});
+  } catch (const std::exception& e) {
+    recorder.Finish(SessionStatus::kAborted, std::string("error while running: ") + e.what());
+    throw;
+  }
+  const std::vector<MetricValue> metrics = ToMetricValues(result.metrics);
+  try {
+    MetricRepository(*db).Store(id, metrics);
+  } catch (const std::exception& e) {
+    recorder.Finish(SessionStatus::kAborted, std::string("metrics not stored: ") + e.what());
+    throw;
+  }
+  const bool ran_to_end = result.outcome == SessionOutcome::kCompleted ||
+                          result.outcome == SessionOutcome::kFallen;
+  std::ostringstream reason;
+  reason << "outcome " << SessionOutcomeName(result.outcome) << " at " << result.seconds << " s";
+  const RecorderStats stats = recorder.Finish(
+      ran_to_end ? SessionStatus::kCompleted : SessionStatus::kAborted, reason.str());
+  const SessionRecord record = sessions.Get(id);
+
+  if (args.Flag("json")) {
+    nlohmann::json j;
+    j["session_id"] = id;
+    j["status"] = std::string(SessionStatusName(record.status));
+    j["outcome"] = SessionOutcomeName(result.outcome);
+    j["controller"] = request.controller;
+    j["wearer"] = wearer_name;
+    j["patient"] = patient_code.empty() ? nlohmann::json() : nlohmann::json(patient_code);
+    j["protocol"] = protocol.name.empty() ? nlohmann::json() : nlohmann::json(protocol.name);
+    j["protocol_imported"] = protocol.imported;
+    j["start_phase"] = request.session.start_phase;
+    j["seconds"] = result.seconds;
+    j["wall_seconds"] = result.wall_seconds;
+    j["samples_written"] = stats.samples_written;
+    j["events_written"] = stats.events_written;
+    j["dropped_samples"] = stats.dropped_samples;
+    j["dropped_events"] = stats.dropped_events;
+    j["metrics"] = MetricsJson(metrics);
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "session " << id << ": " << SessionStatusName(record.status) << " ("
+              << SessionOutcomeName(result.outcome) << " after " << result.seconds
+              << " s), controller " << request.controller << ", wearer " << wearer_name << ", "
+              << stats.samples_written << " samples";
+    if (stats.dropped_samples + stats.dropped_events > 0) {
+      std::cout << " (" << stats.dropped_samples << " samples, " << stats.dropped_events
+                << " events dropped)";
+    }
+    std::cout << "\n  ZMP in support domain 20/40/60/80/100 %:";
+    for (int k : kSupportLevels) {
+      std::cout << " " << MetricOr(metrics, "support_pct_" + std::to_string(k), 0);
+    }
+    std::cout << "\n  tracking error (rad):";
+    for (auto key : kExoJointKeys) {
+      std::cout << " " << key << " " << MetricOr(metrics, "tracking_error_" + std::string(key), 0);
+    }
+    std::cout << "\n  peak interaction force " << MetricOr(metrics, "peak_force", 0)
+              << " N, falls " << MetricOr(metrics, "falls", 0) << ", distance "
+              << MetricOr(metrics, "distance", 0) << " m\n";
+  }
+  return 0;
+}
+
+std::string SessionLength(const SessionParams& p) {
+  std::ostringstream s;
+  if (p.duration_s) s << *p.duration_s << " s";
+  if (p.gait_cycles) s << *p.gait_cycles << " cycles";
+  return s.str();
+}
+
+int List(const std::vector<std::string>& argv) {
+  const Args args(argv, {"db", "patient"}, {"json"});
+  auto db = OpenDatabase(args, /*may_create=*/false);
+  SessionRepository repo(*db);
+  std::vector<SessionRecord> list;
+  if (auto code = args.Optional("patient")) {
+    list = repo.ListByPatient(RequirePatient(*db, *code).id);
+  } else {
+    list = repo.ListAll();
+  }
+  PatientRepository patients(*db);
+  ProtocolRepository protocols(*db);
+  SampleRepository samples(*db);
+  nlohmann::json j = nlohmann::json::array();
+  if (!args.Flag("json")) {
+    std::cout << std::left << std::setw(6) << "id" << std::setw(12) << "status" << std::setw(10)
+              << "patient" << std::setw(18) << "protocol" << std::setw(12) << "controller"
+              << std::setw(12) << "length" << std::setw(9) << "samples" << std::setw(6) << "fell"
+              << "started\n";
+  }
+  for (const SessionRecord& s : list) {
+    std::string patient, protocol;
+    if (s.patient_id) {
+      if (auto p = patients.Find(*s.patient_id)) patient = p->code;
+    }
+    if (s.protocol_id) {
+      if (auto p = protocols.Find(*s.protocol_id)) protocol = p->name;
+    }
+    bool fell = false;
+    for (const SessionEvent& e : samples.ReadEvents(s.id)) fell |= e.type == EventType::kFall;
+    const int64_t n = samples.CountSamples(s.id);
+    if (args.Flag("json")) {
+      nlohmann::json row = SessionRecordJson(s);
+      row["patient_code"] = patient;
+      row["protocol_name"] = protocol;
+      row["samples"] = n;
+      row["fell"] = fell;
+      j.push_back(row);
+    } else {
+      std::cout << std::left << std::setw(6) << s.id << std::setw(12)
+                << SessionStatusName(s.status) << std::setw(10) << patient << std::setw(18)
+                << protocol << std::setw(12) << s.params.controller << std::setw(12)
+                << SessionLength(s.params) << std::setw(9) << n << std::setw(6)
+                << (fell ? "yes" : "no") << s.started_at << "\n";
+    }
+  }
+  if (args.Flag("json")) std::cout << j.dump() << "\n";
+  return 0;
+}
+
+int Show(const std::vector<std::string>& argv) {
+  const Args args(argv, {"db", "id"}, {"json"});
+  if (!args.Has("id")) throw UsageError("--id N is required");
+  const int64_t id = args.Integer("id", 0, 1, INT64_MAX);
+  auto db = OpenDatabase(args, /*may_create=*/false);
+  const SessionRecord s = RequireSession(*db, id);
+  std::optional<Patient> patient;
+  std::optional<ProtocolRecord> protocol;
+  if (s.patient_id) patient = PatientRepository(*db).Find(*s.patient_id);
+  if (s.protocol_id) protocol = ProtocolRepository(*db).Find(*s.protocol_id);
+  SampleRepository samples(*db);
+  const std::vector<SessionEvent> events = samples.ReadEvents(id);
+  const std::vector<MetricValue> metrics = MetricRepository(*db).Read(id);
+  const int64_t n = samples.CountSamples(id);
+  if (args.Flag("json")) {
+    nlohmann::json j = SessionRecordJson(s);
+    j["patient"] = patient ? PatientJson(*patient) : nlohmann::json();
+    j["protocol"] = protocol ? ProtocolJson(*protocol) : nlohmann::json();
+    j["samples"] = n;
+    nlohmann::json ev = nlohmann::json::array();
+    for (const SessionEvent& e : events) {
+      ev.push_back({{"time_s", e.time_s},
+                    {"type", std::string(EventTypeName(e.type))},
+                    {"code", e.code},
+                    {"value", e.value},
+                    {"message", std::string(e.Message())}});
+    }
+    j["events"] = ev;
+    j["metrics"] = MetricsJson(metrics);
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::cout << "session " << s.id << ": " << SessionStatusName(s.status) << ", "
+            << SessionModeName(s.params.mode) << ", controller " << s.params.controller << ", "
+            << SessionLength(s.params) << ", seed " << s.params.seed << ", friction "
+            << s.params.friction << ", body-weight support " << s.params.body_weight_support_pct
+            << " %\n";
+  std::cout << "  patient " << (patient ? patient->code : std::string("-")) << ", protocol "
+            << (protocol ? protocol->name : std::string("-")) << "\n";
+  std::cout << "  planned " << s.planned_at << ", started " << s.started_at << ", ended "
+            << s.ended_at << ", run by " << s.run_by << "\n";
+  if (!s.notes.empty()) std::cout << "  notes: " << s.notes << "\n";
+  std::cout << "  " << n << " samples, " << events.size() << " events";
+  if (s.dropped_samples + s.dropped_events > 0) {
+    std::cout << " (dropped: " << s.dropped_samples << " samples, " << s.dropped_events
+              << " events)";
+  }
+  std::cout << "\n  events:\n";
+  for (const SessionEvent& e : events) {
+    std::cout << "    " << std::fixed << std::setprecision(3) << e.time_s << " s  "
+              << EventTypeName(e.type) << "  " << e.Message() << "\n";
+  }
+  std::cout.unsetf(std::ios::floatfield);
+  std::cout << std::setprecision(6) << "  metrics:\n";
+  for (const MetricValue& m : metrics) {
+    std::cout << "    " << std::left << std::setw(32) << m.name << m.value << " " << m.unit << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int SessionCommand(const std::vector<std::string>& args) {
+  const std::string sub = args.empty() ? "" : args[0];
+  const std::vector<std::string> rest(args.begin() + (args.empty() ? 0 : 1), args.end());
+  if (sub == "run") return Run(rest);
+  if (sub == "list") return List(rest);
+  if (sub == "show") return Show(rest);
+  throw UsageError("session needs a subcommand: run, list or show, got '" + sub + "'");
+}
+
+}  // namespace exo::cli

@@ -111,6 +111,22 @@ void SummaryPage(Page& pg, const TrialComparison& c, const ReportInfo& info) {
     per << QStringLiteral("%1: sessions %2").arg(Q(s.controller), ids.join(", "));
   }
   pg.text(per.join(QStringLiteral("; ")));
+  int falls = 0;
+  double fall_time = 0;
+  for (const TrialResult& t : c.trials) {
+    if (t.fell) {
+      ++falls;
+      fall_time += t.metrics.duration_s;
+    }
+  }
+  if (falls > 0) {
+    pg.text(QStringLiteral("%1 of %2 trials ended with a fall (after %3 s on average); their "
+                           "metrics cover the samples up to the fall.")
+                .arg(falls)
+                .arg(c.trials.size())
+                .arg(fall_time / falls, 0, 'f', 2),
+            QColor(160, 0, 0));
+  }
   pg.skip(6);
 
   const std::size_t n = c.controllers.size();
@@ -170,7 +186,7 @@ void SummaryPage(Page& pg, const TrialComparison& c, const ReportInfo& info) {
   pg.table({55, 80, 90, 50, 60, 130, 65, 70, 70},
            {QStringLiteral("session"), QStringLiteral("controller"), QStringLiteral("protocol"),
             QStringLiteral("BWS %"), QStringLiteral("seed"), QStringLiteral("status"),
-            QStringLiteral("length s"), QStringLiteral("100 % dom."), QStringLiteral("peak N")},
+            QStringLiteral("length s"), QStringLiteral("in 100 %"), QStringLiteral("peak N")},
            rows);
 }
 
@@ -320,6 +336,11 @@ void ForcePage(QPainter& p, Page& pg, const TrialComparison& c) {
       }
     }
     aligned.series.push_back(s);
+  }
+  bool any_perturbation = false;
+  for (const PlotSeries& s : aligned.series) any_perturbation |= !s.points.empty();
+  if (!any_perturbation) {
+    aligned.title += QStringLiteral(" — no perturbation acted before these trials ended");
   }
   // the whole trial on the safety threshold's scale; the aligned view scaled to the forces
   const double ymax = std::max(peak, 20.0) * 1.1;

@@ -31,7 +31,19 @@ Stat summarise(const std::vector<double>& values) {
   }
   if (s.n == 0) return s;
   s.mean = sum / s.n;
+  double lo = INFINITY, hi = -INFINITY;
+  for (double v : values) {
+    if (std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (lo == hi) s.mean = lo;  // identical trials: no rounding noise in the mean or the sd
   if (s.n < 2) return s;
+  if (lo == hi) {
+    s.sd = 0;
+    return s;
+  }
   double sq = 0;
   for (double v : values) {
     if (std::isfinite(v)) sq += (v - s.mean) * (v - s.mean);

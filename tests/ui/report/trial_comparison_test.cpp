@@ -24,6 +24,9 @@ class TrialComparisonTest : public QObject {
     QCOMPARE(one.n, 1);
     QCOMPARE(one.mean, 4.0);
     QVERIFY(std::isnan(one.sd));
+    const Stat same = summarise({0.82, 0.82, 0.82});  // 3 x 0.82 / 3 != 0.82 in doubles
+    QCOMPARE(same.mean, 0.82);
+    QCOMPARE(same.sd, 0.0);
     QCOMPARE(summarise({}).n, 0);
     QVERIFY(std::isnan(summarise({}).mean));
   }

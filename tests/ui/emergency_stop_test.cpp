@@ -1,0 +1,149 @@
+// The emergency stop: the big button (and Esc) stops a running realtime session within one
+// control period — the control loop runs at most one more tick after the click — and the
+// session is stored as aborted with an emergency-stop event.
+#include <QPushButton>
+#include <QtTest>
+#include <chrono>
+#include <thread>
+
+#include "database/patient_repository.h"
+#include "database/sample_repository.h"
+#include "database/session_repository.h"
+#include "tests/ui/ui_fixture.h"
+#include "ui/main_window.h"
+#include "ui/session/live_session_screen.h"
+
+using namespace exo;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+ui::SessionRequest realtimeSession(const Database& db) {
+  ui::SessionRequest r;
+  r.plan.patient_id = PatientRepository(db).List().front().id;
+  r.plan.params.controller = "position";
+  r.plan.params.duration_s = 20;
+  r.plan.params.body_weight_support_pct = 30;
+  r.realtime = true;
+  r.stop_on_fall = false;  // the session must still run when the stop arrives
+  r.who = "tester";
+  return r;
+}
+
+struct StopTiming {
+  uint64_t ticks_before = 0, ticks_after = 0;
+  double latency_s = 0;
+  SessionOutcome outcome = SessionOutcome::kRunning;
+};
+
+// waits for the loop to report its end without running the UI event loop (the loop is on its
+// own thread; the UI is not needed for the stop to arrive)
+StopTiming waitForStop(ui::LiveSessionScreen& live, uint64_t ticks_before, Clock::time_point clicked) {
+  StopTiming t;
+  t.ticks_before = ticks_before;
+  while (Clock::now() - clicked < std::chrono::seconds(2)) {
+    const auto snap = live.currentSnapshot();
+    if (snap && snap->outcome != SessionOutcome::kRunning) {
+      t.latency_s = std::chrono::duration<double>(Clock::now() - clicked).count();
+      t.ticks_after = snap->ticks;
+      t.outcome = snap->outcome;
+      return t;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  t.latency_s = 1e9;
+  return t;
+}
+
+bool waitRunning(ui::LiveSessionScreen& live, uint64_t ticks) {
+  for (int i = 0; i < 500; ++i) {
+    QTest::qWait(10);
+    auto s = live.currentSnapshot();
+    if (s && s->ticks >= ticks) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+class EmergencyStopTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void buttonStopsTheLoopWithinOneControlPeriod() {
+    test::UiFixture f(/*seed=*/true);
+    ui::MainWindow window(*f.context);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    window.showScreen(ui::MainWindow::Screen::kPatients);  // the button is visible on every screen
+    window.startSession(realtimeSession(*f.db));
+    ui::LiveSessionScreen& live = *window.live();
+    QVERIFY(waitRunning(live, 15));
+    QPushButton* estop = window.emergencyStopButton();
+    QVERIFY(estop->isVisible());
+    QVERIFY(estop->text().contains(QStringLiteral("Esc")));
+
+    const uint64_t before = live.currentSnapshot()->ticks;
+    const auto clicked = Clock::now();
+    QTest::mouseClick(estop, Qt::LeftButton);
+    const StopTiming t = waitForStop(live, before, clicked);
+    const double period = 0.02;
+    qInfo("e-stop: %llu tick(s) after the click, loop ended %.1f ms after it (period %.0f ms)",
+          static_cast<unsigned long long>(t.ticks_after - t.ticks_before), t.latency_s * 1000, period * 1000);
+    QCOMPARE(t.outcome, SessionOutcome::kEmergencyStopped);
+    // the command is drained at the start of the next tick: at most one tick ran after the click
+    QVERIFY2(t.ticks_after - t.ticks_before <= 1, "the loop ran more than one tick after the e-stop");
+    // and that tick starts within one period (plus the scheduler's wake-up on a loaded machine)
+    QVERIFY2(t.latency_s < period + 0.030, "the loop did not end within one control period");
+
+    QSignalSpy stored(&live, &ui::LiveSessionScreen::sessionStored);
+    QVERIFY(stored.wait(30000));
+    const auto result = stored.takeFirst().at(0).value<ui::SessionResult>();
+    QCOMPARE(SessionRepository(*f.db).Get(result.session_id).status, SessionStatus::kAborted);
+    bool event = false;
+    for (const SessionEvent& e : SampleRepository(*f.db).ReadEvents(result.session_id)) {
+      event |= e.type == EventType::kEmergencyStop;
+    }
+    QVERIFY2(event, "the emergency stop is in the session's events");
+  }
+
+  void escapeKeyStopsTheSessionFromAnyScreen() {
+    test::UiFixture f(/*seed=*/true);
+    ui::MainWindow window(*f.context);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    window.startSession(realtimeSession(*f.db));
+    window.showScreen(ui::MainWindow::Screen::kProtocols);
+    ui::LiveSessionScreen& live = *window.live();
+    QVERIFY(waitRunning(live, 10));
+    const uint64_t before = live.currentSnapshot()->ticks;
+    const auto pressed = Clock::now();
+    QTest::keyClick(&window, Qt::Key_Escape);
+    const StopTiming t = waitForStop(live, before, pressed);
+    QCOMPARE(t.outcome, SessionOutcome::kEmergencyStopped);
+    QVERIFY(t.ticks_after - t.ticks_before <= 1);
+    QCOMPARE(window.currentScreen(), ui::MainWindow::Screen::kLive);  // shows what happened
+    QSignalSpy stored(&live, &ui::LiveSessionScreen::sessionStored);
+    QVERIFY(stored.wait(30000));
+  }
+
+  void pauseHoldsAndResumes() {
+    test::UiFixture f(/*seed=*/true);
+    ui::MainWindow window(*f.context);
+    window.show();
+    window.startSession(realtimeSession(*f.db));
+    ui::LiveSessionScreen& live = *window.live();
+    QVERIFY(waitRunning(live, 10));
+    QTest::keyClick(&window, Qt::Key_F8);
+    QTRY_VERIFY_WITH_TIMEOUT(live.currentSnapshot()->paused, 2000);
+    QTest::keyClick(&window, Qt::Key_F8);
+    QTRY_VERIFY_WITH_TIMEOUT(!live.currentSnapshot()->paused, 2000);
+    QVERIFY(live.isRunning());
+    QSignalSpy stored(&live, &ui::LiveSessionScreen::sessionStored);
+    live.stop();
+    QVERIFY(stored.wait(30000));
+    QCOMPARE(stored.takeFirst().at(0).value<ui::SessionResult>().outcome, SessionOutcome::kStopped);
+  }
+};
+
+QTEST_MAIN(EmergencyStopTest)
+#include "emergency_stop_test.moc"

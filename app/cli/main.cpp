@@ -8,6 +8,7 @@
 #include "app/cli/cli_args.h"
 #include "app/cli/clinic_commands.h"
 #include "app/cli/commands.h"
+#include "app/cli/recognizer_commands.h"
 
 namespace {
 
@@ -21,7 +22,10 @@ const char* kUsage =
     "  protocol import --db FILE --file JSON [--by WHO --json] | protocol list --db FILE [--json]\n"
     "  session run --db FILE --controller position|admittance|bdmg [--patient CODE --protocol NAME|FILE --seconds S | --cycles N --seed N --friction F --bws SHARE --phase P --by WHO --notes T --realtime --json --backend sim --model FILE --wearer auto|reference|bdmg] | session list --db FILE [--patient CODE --json] | session show --db FILE --id N [--json]\n"
     "  report --db FILE --sessions 1,2,3 [--span 0.6:3.5] --pdf OUT.pdf --csv OUT.csv\n"
-    "  export --db FILE --session N --format csv|json [--degrees] --out FILE\n";
+    "  export --db FILE --session N --format csv|json [--degrees] --out FILE\n"
+    "  dataset collect --db FILE [--runs DIR --sources 1,2,3,4,eval --balance N,N,N,N,N --compliance N,N --seed N] | dataset summary --db FILE [--json]\n"
+    "  recognizer train --db FILE [--out DIR --epochs N --lr R] | recognizer evaluate --db FILE [--models DIR --json]\n"
+    "  corrector train --db FILE [--recognizer DIR --out DIR --pso-samples N --epochs N] | corrector evaluate --db FILE [--json]\n";
 
 }  // namespace
 
@@ -33,6 +37,7 @@ int main(int argc, char** argv) {
   const std::string command = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
   const std::map<std::string, int (*)(const std::vector<std::string>&)> commands = {
+      {"dataset", exo::cli::DatasetCommand}, {"recognizer", exo::cli::RecognizerCommand}, {"corrector", exo::cli::CorrectorCommand},
       {"simulate", exo::cli::Simulate}, {"evaluate", exo::cli::Evaluate}, {"train", exo::cli::Train},
       {"patient", exo::cli::PatientCommand},
       {"protocol", exo::cli::ProtocolCommand},

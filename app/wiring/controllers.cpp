@@ -4,15 +4,42 @@
 #include <stdexcept>
 
 #include "core/control/admittance_controller.h"
+#include "core/control/optimal_gait_controller.h"
+#include "core/sim/mujoco_handles.h"
 
 namespace exo::app {
 
 const std::vector<std::string>& ControllerNames() {
-  static const std::vector<std::string> names = {"position", "admittance", "bdmg"};
+  static const std::vector<std::string> names = {"position", "admittance", "bdmg", "optimal"};
   return names;
 }
 
 std::string DefaultBdmgModelPath() { return std::string(EXO_MODELS_DIR) + "/bdmg/bdmg.policy"; }
+
+namespace {
+
+// the optimal gait controller's networks: models/recognizer/{balance,compliance}.model and
+// models/corrector/corrector.model (exobalance-cli recognizer train / corrector train)
+std::unique_ptr<Controller> MakeOptimalController(std::shared_ptr<BdmgPolicy> policy) {
+  const std::string dir(EXO_MODELS_DIR);
+  const auto load = [](const std::string& path, SupervisedModel::Kind kind, const char* how) {
+    if (!std::filesystem::exists(path)) {
+      throw std::runtime_error("controller 'optimal' needs '" + path + "', which does not exist (" + how + ")");
+    }
+    return LoadRecognizerModel(path, kind);
+  };
+  auto balance = load(dir + "/recognizer/balance.model", SupervisedModel::Kind::kBalance,
+                      "exobalance-cli recognizer train");
+  auto compliance = load(dir + "/recognizer/compliance.model", SupervisedModel::Kind::kCompliance,
+                         "exobalance-cli recognizer train");
+  auto corrector = load(dir + "/corrector/corrector.model", SupervisedModel::Kind::kCorrector,
+                        "exobalance-cli corrector train");
+  auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
+  return std::make_unique<OptimalGaitController>(std::move(policy), std::move(gait), std::move(balance),
+                                                 std::move(compliance), std::move(corrector));
+}
+
+}  // namespace
 
 ControllerSet MakeControllers(const std::string& name, const std::optional<std::string>& model_path,
                               WearerChoice wearer) {
@@ -47,6 +74,8 @@ ControllerSet MakeControllers(const std::string& name, const std::optional<std::
     set.controller = std::make_unique<AdmittanceController>();
   } else if (name == "bdmg") {
     set.controller = std::make_unique<BdmgController>(set.policy);
+  } else if (name == "optimal") {
+    set.controller = MakeOptimalController(set.policy);
   }
   return set;
 }

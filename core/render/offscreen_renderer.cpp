@@ -1,5 +1,7 @@
 #include "core/render/offscreen_renderer.h"
 
+#include "core/render/gl_proc_address.h"
+
 #include <GL/osmesa.h>
 
 #include <algorithm>
@@ -56,6 +58,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height
                                 std::to_string(height) + " outside 1..8192");
   }
   Gl& g = *gl_;
+  LinkOsMesaProcAddressInterposer();
   g.osmesa = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
   if (!g.osmesa) {
     throw std::runtime_error("OffscreenRenderer: OSMesaCreateContextExt(RGBA, 24, 8) failed");

@@ -19,3 +19,5 @@ exo_add_library(database
   statement.cpp
   validation.cpp)
 target_link_libraries(exo_database PUBLIC SQLite::SQLite3 Eigen3::Eigen Threads::Threads)
+# the process database of the recognizer and corrector (paper §3-§4), a file of its own
+target_sources(exo_database PRIVATE process_database.cpp)

@@ -17,3 +17,5 @@ exo_add_test(recorder_crash_test SOURCES recorder_crash_test.cpp LIBS exo::datab
 target_compile_definitions(recorder_crash_test PRIVATE
   EXO_DB_RECORD_HELPER="$<TARGET_FILE:database_record_helper>")
 add_dependencies(recorder_crash_test database_record_helper)
+exo_add_test(dataset_sink_test SOURCES dataset_sink_test.cpp LIBS exo::database LABELS database
+  TIMEOUT 60)

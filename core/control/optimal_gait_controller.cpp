@@ -1,0 +1,127 @@
+#include "core/control/optimal_gait_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace exo {
+namespace {
+
+using Kind = SupervisedModel::Kind;
+
+int OutputsOf(Kind kind) { return kind == Kind::kBalance ? 2 : kind == Kind::kCompliance ? 1 : 4; }
+int InputsOf(Kind kind) {
+  return kind == Kind::kBalance      ? kBalanceFeatureCount
+         : kind == Kind::kCompliance ? kComplianceFeatureCount
+                                     : kCorrectorFeatureCount;
+}
+
+const std::shared_ptr<const SupervisedModel>& Require(
+    const std::shared_ptr<const SupervisedModel>& model, Kind kind) {
+  const std::string name(SupervisedModel::KindName(kind));
+  if (!model) throw std::invalid_argument("optimal gait controller: no " + name + " model");
+  if (model->kind() != kind || model->InputSize() != InputsOf(kind) ||
+      model->OutputSize() != OutputsOf(kind) ||
+      model->feature_spec_version() != kRecognizerSpecVersion) {
+    throw std::invalid_argument(
+        "optimal gait controller: the " + name + " model is a " +
+        std::string(SupervisedModel::KindName(model->kind())) + " network " +
+        std::to_string(model->InputSize()) + " -> " + std::to_string(model->OutputSize()) +
+        " of spec " + std::to_string(model->feature_spec_version()) + ", expected " +
+        std::to_string(InputsOf(kind)) + " -> " + std::to_string(OutputsOf(kind)) + " of spec " +
+        std::to_string(kRecognizerSpecVersion));
+  }
+  return model;
+}
+
+}  // namespace
+
+std::shared_ptr<const SupervisedModel> LoadRecognizerModel(const std::string& path, Kind kind) {
+  return std::make_shared<const SupervisedModel>(SupervisedModel::Load(
+      path, {kind, kRecognizerSpecVersion, InputsOf(kind), OutputsOf(kind)}));
+}
+
+AbnormalCommandRecognizer::AbnormalCommandRecognizer(
+    std::shared_ptr<const SupervisedModel> balance,
+    std::shared_ptr<const SupervisedModel> compliance, double balance_threshold)
+    : balance_(Require(balance, Kind::kBalance)),
+      compliance_(Require(compliance, Kind::kCompliance)),
+      balance_ws_(balance_->MakeWorkspace()),
+      compliance_ws_(compliance_->MakeWorkspace()),
+      balance_threshold_(balance_threshold) {
+  if (!(balance_threshold >= 0)) {
+    throw std::invalid_argument("recognizer balance threshold " + std::to_string(balance_threshold) +
+                                " must be >= 0");
+  }
+}
+
+RecognizerVerdict AbnormalCommandRecognizer::Assess(const RecognizerInput& input) noexcept {
+  RecognizerVerdict v;
+  BalanceFeatures(input, balance_in_.data());
+  const Eigen::VectorXf& logits = balance_->Predict(balance_in_.data(), balance_ws_);
+  // softmax of two logits: P(balanced) = 1 / (1 + exp(l0 - l1))
+  v.p_balanced = 1.0 / (1.0 + std::exp(static_cast<double>(logits[0]) - logits[1]));
+  ComplianceFeatures(input, compliance_in_.data());
+  v.force_next_n = compliance_->Predict(compliance_in_.data(), compliance_ws_)[0];
+  v.finite = std::isfinite(v.p_balanced) && std::isfinite(v.force_next_n);
+  v.imbalance = v.p_balanced < balance_threshold_;
+  v.overload = v.force_next_n > ComplianceToleranceN(input.force_leg);
+  return v;
+}
+
+AbnormalCommandCorrector::AbnormalCommandCorrector(std::shared_ptr<const SupervisedModel> corrector)
+    : corrector_(Require(corrector, Kind::kCorrector)), ws_(corrector_->MakeWorkspace()) {}
+
+bool AbnormalCommandCorrector::Correct(const RecognizerInput& input,
+                                       std::array<double, kExoJointCount>* z) noexcept {
+  CorrectorFeatures(input, in_.data());
+  const Eigen::VectorXf& delta = corrector_->Predict(in_.data(), ws_);
+  if (!delta.allFinite()) return false;
+  for (std::size_t e = 0; e < kExoJointCount; ++e) {
+    const double x = input.command[e], y = input.nearest[e];
+    (*z)[e] = std::clamp(x + static_cast<double>(delta[static_cast<Eigen::Index>(e)]),
+                         std::min(x, y), std::max(x, y));
+  }
+  return true;
+}
+
+OptimalGaitController::OptimalGaitController(std::shared_ptr<BdmgPolicy> policy,
+                                             std::shared_ptr<const ReferenceGait> gait,
+                                             std::shared_ptr<const SupervisedModel> balance,
+                                             std::shared_ptr<const SupervisedModel> compliance,
+                                             std::shared_ptr<const SupervisedModel> corrector,
+                                             OptimalGaitOptions options)
+    : policy_(std::move(policy)),
+      gait_(std::move(gait)),
+      recognizer_(std::move(balance), std::move(compliance), options.balance_threshold),
+      corrector_(std::move(corrector)) {
+  if (!policy_) throw std::invalid_argument("optimal gait controller: no BDMG policy");
+  if (!gait_) throw std::invalid_argument("optimal gait controller: no reference gait");
+}
+
+ControlStatus OptimalGaitController::Compute(const ControlInput& in, JointTargets* targets,
+                                             uint32_t* flags) noexcept {
+  *flags = 0;
+  verdict_ = RecognizerVerdict{};
+  if (!policy_->Targets(in, &scratch_)) return ControlStatus::kHold;
+  std::array<double, kExoJointCount> x;
+  for (std::size_t e = 0; e < kExoJointCount; ++e) {
+    const std::size_t j = kExoJointIndex[e];
+    x[e] = scratch_.q[j];
+    if (!std::isfinite(x[e]) || !std::isfinite(scratch_.qd[j])) return ControlStatus::kHold;
+    targets->q[j] = x[e];
+    targets->qd[j] = scratch_.qd[j];
+  }
+  FillRecognizerInput(in.state, x, *gait_, &input_);
+  verdict_ = recognizer_.Assess(input_);
+  if (!verdict_.Abnormal()) return ControlStatus::kOk;
+  *flags |= kControlAbnormal;
+  if (corrector_.Correct(input_, &z_)) {
+    for (std::size_t e = 0; e < kExoJointCount; ++e) targets->q[kExoJointIndex[e]] = z_[e];
+    *flags |= kControlCorrected;
+  }
+  return ControlStatus::kOk;
+}
+
+}  // namespace exo

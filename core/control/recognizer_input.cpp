@@ -1,0 +1,101 @@
+#include "core/control/recognizer_input.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace exo {
+namespace {
+
+// hip_y / knee_y of each ForceLeg segment (core/gait/joints.h)
+constexpr std::array<std::size_t, 4> kSegmentJoint = {17, 24, 19, 26};
+
+}  // namespace
+
+std::array<double, 8> SegmentCentresFromAngles(const std::array<double, kJointCount>& q) noexcept {
+  std::array<double, 8> c{};
+  for (int s = 0; s < 4; ++s) {
+    const double r = s < 2 ? kThighCentreRadiusM : kShankCentreRadiusM;
+    const double theta = q[kSegmentJoint[static_cast<std::size_t>(s)]];
+    c[2 * s] = -r * std::sin(theta);
+    c[2 * s + 1] = -r * std::cos(theta);
+  }
+  return c;
+}
+
+void FillRecognizerInput(const RobotState& s, const std::array<double, kExoJointCount>& command,
+                         const ReferenceGait& gait, RecognizerInput* out) noexcept {
+  // same frame as the BDMG's observation (core/control/observation.cpp): relative to the
+  // pelvis, yaw removed, so that the features do not depend on where on the floor one walks
+  const Eigen::Matrix3d& rot = s.pelvis_rot;
+  const double yaw = std::atan2(rot(1, 0), rot(0, 0));
+  const Eigen::Matrix2d heading = Eigen::Rotation2Dd(-yaw).toRotationMatrix();
+  const Eigen::Vector2d pelvis = s.pelvis_pos.head<2>();
+  const Eigen::Vector2d zmp = heading * (s.zmp - pelvis);
+  out->zmp = {std::clamp(zmp.x(), -1.0, 1.0), std::clamp(zmp.y(), -1.0, 1.0)};
+  if (s.support.size() > 0) {
+    const Eigen::Vector2d c = heading * (s.support_centre - pelvis);
+    out->support_centre = {c.x(), c.y()};
+  } else {
+    out->support_centre = {0.0, 0.0};
+  }
+  out->hull_points = static_cast<int>(s.support.size());
+  out->q = s.q;
+  out->force = {s.force_local.x(), s.force_local.y(), s.force_local.z()};
+  out->force_leg = s.force_leg;
+  out->segment_centre = SegmentCentresFromAngles(s.q);
+  out->command = command;
+  std::array<double, kExoJointCount> exo_q;
+  for (std::size_t e = 0; e < kExoJointCount; ++e) exo_q[e] = s.q[kExoJointIndex[e]];
+  out->nearest = gait.NearestPoint(exo_q).q;
+  out->force_f_max = s.force_leg == ForceLeg::kNone ? SegmentFMaxN(ForceLeg::kNone) : s.force_f_max;
+}
+
+namespace {
+
+float* WriteBalanceState(const RecognizerInput& in, float* o) {
+  *o++ = static_cast<float>(in.zmp[0]);
+  *o++ = static_cast<float>(in.zmp[1]);
+  *o++ = static_cast<float>(in.support_centre[0]);
+  *o++ = static_cast<float>(in.support_centre[1]);
+  *o++ = static_cast<float>(in.hull_points);
+  for (double q : in.q) *o++ = static_cast<float>(q);
+  return o;
+}
+
+float* WriteComplianceState(const RecognizerInput& in, float* o) {
+  for (double f : in.force) *o++ = static_cast<float>(f);
+  for (int k = 0; k < 4; ++k) *o++ = static_cast<int>(in.force_leg) == k ? 1.0f : 0.0f;
+  for (double c : in.segment_centre) *o++ = static_cast<float>(c);
+  return o;
+}
+
+float* WriteExo(const std::array<double, kExoJointCount>& v, float* o) {
+  for (double x : v) *o++ = static_cast<float>(x);
+  return o;
+}
+
+}  // namespace
+
+void BalanceFeatures(const RecognizerInput& in, float* out) noexcept {
+  WriteExo(in.command, WriteBalanceState(in, out));
+}
+
+void ComplianceFeatures(const RecognizerInput& in, float* out) noexcept {
+  WriteExo(in.command, WriteComplianceState(in, out));
+}
+
+void CorrectorFeatures(const RecognizerInput& in, float* out) noexcept {
+  float* o = WriteComplianceState(in, WriteBalanceState(in, out));
+  WriteExo(in.nearest, WriteExo(in.command, o));
+}
+
+double ComplianceReward(double force_n, double f_max) noexcept {
+  if (force_n < kFMinN) return 1.0;
+  const double x = std::max(0.0, (f_max - force_n) / f_max);
+  return x * x * x;
+}
+
+}  // namespace exo

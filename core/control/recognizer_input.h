@@ -1,0 +1,114 @@
+#pragma once
+// What the abnormal command recognizer and corrector see (paper §3.1, §3.2, §4.1): the
+// balance-related state M_B, the compliance-related state M_S, the BDMG's command X and the
+// reference's extreme point Y, and the feature vectors built from them. Versioned like the
+// BDMG's observation: a supervised model file records kRecognizerSpecVersion and refuses to
+// load against another.
+//
+// RecognizerInput (raw values, SI units):
+//   M_B  zmp            cart-table ZMP − pelvis, heading frame (yaw removed), x, y, m; ±1 m clip
+//        support_centre support-polygon centroid − pelvis, heading frame, m (0, 0 if airborne)
+//        hull_points    number of vertices of the support polygon's convex hull
+//        q              all 30 joint angles, rad (model order, core/gait/joints.h)
+//   M_S  force          interaction force (F_x, F_y, F_z) in the loaded segment's joint frame, N
+//        force_leg      the force-bearing segment (ForceLeg; kNone when no force acts)
+//        segment_centre thigh and shank strap centres of both legs in their joint frames, (x, z),
+//                       m, ForceLeg order (right thigh, left thigh, right shank, left shank).
+//                       Decision: from the joint angles, x = −r sin θ, z = −r cos θ (r = 0.24 m
+//                       thigh about hip_y, 0.19 m shank about knee_y; sagittal, as §5.2's force
+//                       model and the admittance controller), so that every backend (MuJoCo or
+//                       the CAN bus) yields the same inputs without further sensors.
+//   X    command        the BDMG's hip and knee sagittal position commands, ExoJoint order, rad
+//   Y    nearest        §4.1's extreme point: ReferenceGait::NearestPoint of the measured exo
+//                       joint angles (L2 over the four), ExoJoint order, rad
+//   (not a feature)     f_max of the loaded segment, N (RobotState::force_f_max)
+//
+// Feature vectors of spec v1 (floats, in this order):
+//   balance    (39) = zmp 2, support_centre 2, hull_points 1, q 30 | X 4
+//   compliance (19) = force 3, force_leg one-hot 4 (all 0 for kNone), segment_centre 8 | X 4
+//   corrector  (58) = balance M_B 35 | compliance M_S 15 | X 4 | Y 4
+// X is last in the balance and compliance vectors (kBalanceCommandOffset,
+// kComplianceCommandOffset): the PSO rewrites only those four rows per particle.
+//
+// Compliance decision (the paper's Table 5 says cross-entropy with one output; §3.2 says the
+// label is "the scalar value of the interaction force at the next time step"): the compliance
+// network regresses f_{t+1} = |F| at the next step, in N. The abnormal class is
+// f_{t+1} > ComplianceToleranceN(segment) = min(f_max of the segment, 180 N safety threshold),
+// i.e. above 180 N on a thigh, above 65 N on a shank; with no force nothing is abnormal. The
+// prediction is thresholded the same way (on the segment loaded now), so accuracy, precision and
+// recall of the abnormal class are computed on one definition for labels and predictions.
+
+#include <array>
+#include <cstdint>
+#include <limits>
+
+#include "core/control/robot_state.h"
+#include "core/gait/reference_gait.h"
+
+namespace exo {
+
+/// Version of the recognizer / corrector input layout. Bump on any change of the features.
+inline constexpr uint32_t kRecognizerSpecVersion = 1;
+inline constexpr int kBalanceStateSize = 35;     ///< M_B
+inline constexpr int kComplianceStateSize = 15;  ///< M_S
+inline constexpr int kBalanceFeatureCount = kBalanceStateSize + 4;
+inline constexpr int kComplianceFeatureCount = kComplianceStateSize + 4;
+inline constexpr int kCorrectorFeatureCount = kBalanceStateSize + kComplianceStateSize + 8;
+/// Index of X's first entry in the balance / compliance feature vectors.
+inline constexpr int kBalanceCommandOffset = kBalanceStateSize;
+inline constexpr int kComplianceCommandOffset = kComplianceStateSize;
+
+/// Strap centre radii of §5.2 / DESIGN.md "Interaction force", m.
+inline constexpr double kThighCentreRadiusM = 0.24;
+inline constexpr double kShankCentreRadiusM = 0.19;
+/// Wearer limits of §2.2 and the safety threshold of §6 (DESIGN.md), N.
+inline constexpr double kFMaxHipN = 300;
+inline constexpr double kFMaxKneeN = 65;
+inline constexpr double kFMinN = 10;
+inline constexpr double kForceSafetyThresholdN = 180;
+
+/// M_B, M_S, X, Y of one tick (see the file comment). Plain fixed-size value type.
+struct RecognizerInput {
+  // M_B
+  std::array<double, 2> zmp{};
+  std::array<double, 2> support_centre{};
+  int hull_points = 0;
+  std::array<double, kJointCount> q{};
+  // M_S
+  std::array<double, 3> force{};
+  ForceLeg force_leg = ForceLeg::kNone;
+  std::array<double, 8> segment_centre{};  ///< (x, z) × ForceLeg order
+  // X and Y
+  std::array<double, kExoJointCount> command{};
+  std::array<double, kExoJointCount> nearest{};
+  double force_f_max = kFMaxHipN;  ///< f_max of the loaded segment (not a feature), N
+};
+
+/// Fills `out` from a measured state, the BDMG's exo command `command` (ExoJoint order, rad)
+/// and the reference (for Y). Any thread; never allocates, never throws.
+void FillRecognizerInput(const RobotState& state, const std::array<double, kExoJointCount>& command,
+                         const ReferenceGait& gait, RecognizerInput* out) noexcept;
+
+/// Strap centres (x, z) of the four segments from the joint angles (file comment), ForceLeg order.
+std::array<double, 8> SegmentCentresFromAngles(const std::array<double, kJointCount>& q) noexcept;
+
+/// Writes the spec-v1 feature vectors (kBalanceFeatureCount / kComplianceFeatureCount /
+/// kCorrectorFeatureCount floats). Never allocate.
+void BalanceFeatures(const RecognizerInput& in, float* out) noexcept;
+void ComplianceFeatures(const RecognizerInput& in, float* out) noexcept;
+void CorrectorFeatures(const RecognizerInput& in, float* out) noexcept;
+
+/// f_max of a segment (§2.2): 300 N thighs (hip), 65 N shanks (knee), 300 N for kNone.
+constexpr double SegmentFMaxN(ForceLeg leg) noexcept {
+  return (leg == ForceLeg::kRightShank || leg == ForceLeg::kLeftShank) ? kFMaxKneeN : kFMaxHipN;
+}
+/// Largest next-step force that is not abnormal: min(f_max, 180 N); +infinity for kNone.
+constexpr double ComplianceToleranceN(ForceLeg leg) noexcept {
+  if (leg == ForceLeg::kNone) return std::numeric_limits<double>::infinity();
+  return SegmentFMaxN(leg) < kForceSafetyThresholdN ? SegmentFMaxN(leg) : kForceSafetyThresholdN;
+}
+/// §2.2's compliance reward r_s of a force `force_n` on a segment with `f_max`:
+/// 1 below f_min (10 N), else ((f_max − f)/f_max)^3, floored at 0.
+double ComplianceReward(double force_n, double f_max) noexcept;
+
+}  // namespace exo

@@ -1,0 +1,81 @@
+#pragma once
+// Training and evaluating the abnormal command recognizer (paper §3): the balance prediction
+// network (Table 4: 128/256/64/2, ReLU, cross-entropy, Adam, batch 256) and the compliance
+// prediction network (Table 5: 256/512/64/1, batch 256), on process data split by episode.
+//
+// Labels (core/control/recognizer_input.h): balance class 0 = imbalance at the next step
+// (g = 0, the abnormal class), class 1 = balanced. Compliance: regression of f_{t+1} in units
+// of kComplianceOutputScaleN (squared loss on f/100 N; Table 5's "cross-entropy" cannot apply
+// to a one-output regression); abnormal = f above ComplianceToleranceN of the segment.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/control/supervised_model.h"
+#include "core/learn/process_sample.h"
+#include "core/learn/supervised_training.h"
+
+namespace exo {
+
+/// The compliance network's output unit, N (targets are f / this; the file's output scale).
+inline constexpr float kComplianceOutputScaleN = 100.0f;
+
+/// One network's data: raw features (columns = samples), targets, and per-sample bookkeeping.
+struct RecognizerDataset {
+  SupervisedModel::Kind kind = SupervisedModel::Kind::kBalance;
+  Eigen::MatrixXf features;              ///< raw (not normalised), features x N
+  Eigen::MatrixXf targets;               ///< 1 x N: class index (balance) or f / 100 N
+  std::vector<int64_t> episode_keys;     ///< split key of each sample
+  std::vector<uint8_t> abnormal;         ///< label's abnormal class (1) per sample
+  std::vector<ForceLeg> leg_now;         ///< loaded segment at t (compliance threshold)
+  Eigen::Index size() const { return features.cols(); }
+};
+
+/// The balance data set of the samples in kBalanceSet; `keys[i]` is sample i's episode key.
+RecognizerDataset MakeBalanceDataset(std::span<const ProcessSample> samples,
+                                     std::span<const int64_t> keys);
+/// The compliance data set of the samples in kComplianceSet.
+RecognizerDataset MakeComplianceDataset(std::span<const ProcessSample> samples,
+                                        std::span<const int64_t> keys);
+
+/// How to train one recognizer network.
+struct RecognizerTrainingOptions {
+  std::vector<int> hidden;           ///< empty: the paper's (Table 4 or 5)
+  SupervisedOptions optimiser;       ///< epochs, batch, learning rate, seed
+  double test_fraction = 0.2;        ///< held-out share of episodes
+  uint64_t split_seed = 1;           ///< which episodes are held out
+  double validation_fraction = 0.1;  ///< share of the training episodes for model selection
+  uint64_t init_seed = 1;            ///< network initialisation
+};
+
+/// Result of training: the model (its metadata JSON records the options, split, sizes and
+/// figures), the report and the held-out confusion counts.
+struct RecognizerTrainingResult {
+  SupervisedModel model;
+  SupervisedReport report;
+  BinaryMetrics test;
+  int64_t train_samples = 0, validation_samples = 0, test_samples = 0;
+};
+
+/// Trains the network of `data.kind` on the training episodes (minus a validation share),
+/// keeps the epoch with the lowest validation loss, and evaluates on the held-out episodes.
+/// `extra_metadata` (JSON object text) is merged into the model's metadata.
+RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
+                                                const RecognizerTrainingOptions& options,
+                                                const std::string& extra_metadata = "{}",
+                                                const SupervisedProgress& progress = {});
+
+/// Predicted abnormal flags of `model` for samples `indices` of `data` (balance: P(balanced) <
+/// balance_threshold; compliance: predicted f > ComplianceToleranceN(leg at t)).
+std::vector<uint8_t> PredictAbnormal(const SupervisedModel& model, const RecognizerDataset& data,
+                                     const std::vector<Eigen::Index>& indices,
+                                     double balance_threshold = 0.5);
+/// Confusion counts of `model` on samples `indices` of `data`.
+BinaryMetrics EvaluateRecognizerNetwork(const SupervisedModel& model, const RecognizerDataset& data,
+                                        const std::vector<Eigen::Index>& indices,
+                                        double balance_threshold = 0.5);
+
+}  // namespace exo

@@ -54,9 +54,8 @@ ControllerSet MakeControllers(const std::string& name, const std::optional<std::
   const std::string path = model_path.value_or(DefaultBdmgModelPath());
   const bool needs_policy =
       (name != "position" && name != "admittance") || wearer == WearerChoice::kBdmg;
-  const bool policy_available = model_path.has_value() || std::filesystem::exists(path);
   ControllerSet set;
-  if (needs_policy || (wearer == WearerChoice::kAuto && policy_available)) {
+  if (needs_policy) {
     if (!std::filesystem::exists(path)) {
       throw std::runtime_error("controller '" + name + "' needs a BDMG model; '" + path +
                                "' does not exist (train one with 'exobalance-cli train' or pass --model)");

@@ -24,8 +24,10 @@ struct ControllerSet {
   std::unique_ptr<Controller> controller;
 };
 
-/// What the wearer's own joints follow: "auto" = the BDMG when a model is available (the
-/// human model of the issue: the BDMG's virtual action space), else the reference.
+/// What the wearer's own joints follow. "auto": the BDMG's virtual action space when the
+/// controller runs a BDMG anyway (bdmg, optimal), else the reference. Decision: the shipped
+/// BDMG does not yet keep the wearer up (models/bdmg/MODEL_CARD.md), so it is not yet the human
+/// model of position and admittance control; ask for it with kBdmg (--wearer bdmg).
 enum class WearerChoice { kAuto, kReference, kBdmg };
 
 /// Builds `name` ("position", "bdmg", ...). `model_path` overrides the BDMG model. Throws

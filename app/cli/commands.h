@@ -9,5 +9,6 @@ namespace exo::cli {
 int Simulate(const std::vector<std::string>& args);
 int Evaluate(const std::vector<std::string>& args);
 int Train(const std::vector<std::string>& args);
+int PlotTraining(const std::vector<std::string>& args);
 
 }  // namespace exo::cli

@@ -14,13 +14,14 @@ namespace {
 
 const char* kUsage =
     "usage: exobalance-cli <command> [options]\n"
-    "  simulate --controller position|bdmg [--protocol FILE] [--seconds S] [--seed N]\n"
+    "  simulate --controller position|admittance|bdmg|optimal [--protocol FILE] [--seconds S] [--seed N]\n"
     "           [--friction F] [--frames DIR] [--json] [--model FILE] [--bws SHARE]\n"
     "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--json]\n"
     "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL]\n"
+    "  plot-training --out PNG STAGE_CSV...   (reward curves of the curriculum stages, Figure 2)\n"
     "  patient add --db FILE --code C --name N --birth-year Y --sex female|male|other --height-m H --weight-kg W [--thigh-m L --shank-m L --diagnosis T --affected-side left|right|both|none --notes T --by WHO --json] | patient list --db FILE [--json]\n"
     "  protocol import --db FILE --file JSON [--by WHO --json] | protocol list --db FILE [--json]\n"
-    "  session run --db FILE --controller position|admittance|bdmg [--patient CODE --protocol NAME|FILE --seconds S | --cycles N --seed N --friction F --bws SHARE --phase P --by WHO --notes T --realtime --json --backend sim --model FILE --wearer auto|reference|bdmg] | session list --db FILE [--patient CODE --json] | session show --db FILE --id N [--json]\n"
+    "  session run --db FILE --controller position|admittance|bdmg [--patient CODE --protocol NAME|FILE --seconds S | --cycles N --seed N --friction F --bws SHARE --phase P --by WHO --notes T --realtime --json --backend sim|can --can-plugin socketcan|virtualcan --can-interface can0 --hw-config FILE --model FILE --wearer auto|reference|bdmg] | session list --db FILE [--patient CODE --json] | session show --db FILE --id N [--json]\n"
     "  report --db FILE --sessions 1,2,3 [--span 0.6:3.5] --pdf OUT.pdf --csv OUT.csv\n"
     "  export --db FILE --session N --format csv|json [--degrees] --out FILE\n"
     "  dataset collect --db FILE [--runs DIR --sources 1,2,3,4,eval --balance N,N,N,N,N --compliance N,N --seed N] | dataset summary --db FILE [--json]\n"
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   const std::map<std::string, int (*)(const std::vector<std::string>&)> commands = {
       {"dataset", exo::cli::DatasetCommand}, {"recognizer", exo::cli::RecognizerCommand}, {"corrector", exo::cli::CorrectorCommand},
       {"simulate", exo::cli::Simulate}, {"evaluate", exo::cli::Evaluate}, {"train", exo::cli::Train},
+      {"plot-training", exo::cli::PlotTraining},
       {"patient", exo::cli::PatientCommand},
       {"protocol", exo::cli::ProtocolCommand},
       {"session", exo::cli::SessionCommand},

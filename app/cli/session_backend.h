@@ -1,11 +1,14 @@
 #pragma once
-// The one place where `session run` chooses what the session runs against (--backend). Today:
-// "sim" (MuJoCo, app/wiring/simulated_session). The CAN backend (--backend can --can-plugin
-// --can-interface) is added here: ChooseBackend parses its options, RunOnBackend runs it.
+// The one place where `session run` chooses what the session runs against (--backend):
+// "sim" (MuJoCo, app/wiring/simulated_session) or "can" (the exoskeleton's CiA 402 drives over
+// CAN, core/hw CanBackend: --can-plugin socketcan|virtualcan --can-interface can0
+// [--hw-config FILE], e.g. against exobalance-drive-sim). ChooseBackend parses the options,
+// RunOnBackend runs the session; both backends are stored and reported alike.
 
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -24,13 +27,26 @@ namespace exo::cli {
 /// session parameters do not hold; its value is the start phase of the reference in [0, 1).
 inline constexpr int32_t kRunSettingsEventCode = 0x5E55;
 
+/// Options of the backends, to add to a subcommand's known options (`session run`).
+inline const std::set<std::string>& BackendOptionNames() {
+  static const std::set<std::string> names = {"backend", "can-plugin", "can-interface",
+                                              "hw-config"};
+  return names;
+}
+
 /// A backend chosen from the command line.
 struct BackendChoice {
   std::string name = "sim";                   ///< --backend value
   SessionMode mode = SessionMode::kSimulation;  ///< what the session record says
+  // --backend can
+  std::string hw_config;      ///< exobalance-hw/1 file (default resources/hw/exo_drives.json)
+  std::string can_plugin;     ///< QCanBus plugin (default: the file's bus.plugin)
+  std::string can_interface;  ///< interface (default: the file's bus.interface)
 };
 
-/// Parses --backend (default "sim"). UsageError naming the value when unknown or unavailable.
+/// Parses --backend (default "sim") and, for "can", --can-plugin, --can-interface and
+/// --hw-config (the file is loaded and validated here, before anything is written).
+/// UsageError naming the value when unknown, unavailable or invalid.
 BackendChoice ChooseBackend(const Args& args);
 
 /// What to run.

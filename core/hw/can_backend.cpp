@@ -127,6 +127,23 @@ bool CanBackend::Shutdown(std::chrono::milliseconds timeout) {
     return true;
   }
   connected_ = false;
+  if (hold_s_.load() >= 0) {
+    // a safety stop: let the quick stop take effect and the joints come to rest before the
+    // drives are disabled (a shutdown right away would overtake the quick stop request)
+    master_->WaitForPhase(MasterPhase::kQuickStop, std::chrono::milliseconds(500));
+    const auto until = BusClock::now() + std::chrono::milliseconds(1000);
+    while (BusClock::now() < until) {
+      const JointActuals a = master_->LatestActuals();
+      bool at_rest = true;
+      for (const DriveActual& d : a.drive) {
+        at_rest &= d.state != Cia402State::kOperationEnabled && std::abs(d.velocity_rad_s) < 0.01;
+      }
+      if (at_rest) {
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
   master_->RequestShutdown();
   return master_->WaitForPhase(MasterPhase::kStopped, timeout);
 }

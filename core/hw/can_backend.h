@@ -100,7 +100,8 @@ class CanBackend final : public exo::Backend {
   /// waiting at most `timeout` (0: the configuration's boot + enable timeouts + SDO margin).
   /// Throws CanBackendError naming the bus, the phase reached and the master's reasons.
   void Connect(std::chrono::milliseconds timeout = std::chrono::milliseconds(0));
-  /// Orderly stop (master RequestShutdown); true when the drives are released in time.
+  /// Orderly stop (master RequestShutdown); true when the drives are released in time. After
+  /// Hold() it first waits (<= 1.5 s) for the quick stop to bring the joints to rest.
   bool Shutdown(std::chrono::milliseconds timeout = std::chrono::milliseconds(3000));
   /// Events the master raised while connecting (boot, device names), in order.
   std::vector<SessionEvent> TakeSetupLog();

@@ -63,8 +63,8 @@ RunResult RunCanSession(const BackendChoice& b, const RunRequest& r,
 
   SessionConfig session = r.session;
   session.realtime = true;  // hardware runs on the wall clock, never in batch mode
-  const double duration = session.duration_s > 0 ? session.duration_s
-                                                 : session.gait_cycles * gait->CycleDuration();
+  const double duration =
+      session.duration_s > 0 ? session.duration_s : session.gait_cycles * gait->CycleDuration();
   const double rate = 1.0 / backend.ControlPeriod();
   MetricsAccumulator metrics(MetricsAccumulator::CapacityFor(duration, rate));
   SessionRunner runner(session, backend, *controllers.wearer, *controllers.controller, gait, sinks,

@@ -38,10 +38,7 @@ double Bilinear(double x, double y, double x0, double x1, double y0, double y1, 
 
 HilSimulation::HilSimulation(const HilOptions& options, const hw::HwConfig& config,
                              std::shared_ptr<const ReferenceGait> gait)
-    : options_(options),
-      config_(config),
-      gait_(std::move(gait)),
-      observation_(kObservationSize) {
+    : options_(options), config_(config), gait_(std::move(gait)), observation_(kObservationSize) {
   SimConfig sc;
   sc.control_dt = options_.sim_dt;
   sc.Validate();
@@ -126,8 +123,8 @@ void HilSimulation::Log(const char* fmt, ...) const {
 }
 
 void HilSimulation::Loop() {
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(options_.sim_dt));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.sim_dt));
   auto next = Clock::now();
   while (!stop_) {
     Tick();

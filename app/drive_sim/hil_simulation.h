@@ -41,13 +41,13 @@ struct HilOptions {
   uint64_t seed = 1;
   std::optional<hw::DriveFault> fault;
   std::string fault_joint = "right_knee";
-  double fault_at_s = 5;     ///< after the drives were first enabled, s
-  double seconds = 0;        ///< stop after this wall time (0: until SIGINT/SIGTERM)
-  double start_phase = 0;    ///< reference phase of the model at its reset
-  double sim_dt = 0.005;     ///< coupling period (MuJoCo steps per drive read), s
+  double fault_at_s = 5;   ///< after the drives were first enabled, s
+  double seconds = 0;      ///< stop after this wall time (0: until SIGINT/SIGTERM)
+  double start_phase = 0;  ///< reference phase of the model at its reset
+  double sim_dt = 0.005;   ///< coupling period (MuJoCo steps per drive read), s
   WearerChoice wearer = WearerChoice::kAuto;
   std::optional<std::string> model_path;  ///< BDMG model for the wearer
-  double status_every_s = 0;  ///< print a status line this often (0: only on changes)
+  double status_every_s = 0;              ///< print a status line this often (0: only on changes)
 };
 
 class HilSimulation {

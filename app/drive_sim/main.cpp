@@ -58,9 +58,9 @@ double Number(const std::map<std::string, std::string>& a, const std::string& ke
 }
 
 exo::app::HilOptions Parse(int argc, char** argv) {
-  static const char* kKnown[] = {"can-plugin", "can-interface", "config", "fault", "fault-joint",
-                                 "fault-at",   "protocol",      "seed",   "seconds", "phase",
-                                 "sim-dt",     "wearer",        "model",  "status-every"};
+  static const char* kKnown[] = {
+      "can-plugin", "can-interface", "config", "fault",  "fault-joint", "fault-at", "protocol",
+      "seed",       "seconds",       "phase",  "sim-dt", "wearer",      "model",    "status-every"};
   std::map<std::string, std::string> a;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -81,7 +81,8 @@ exo::app::HilOptions Parse(int argc, char** argv) {
     a[arg.substr(2)] = argv[++i];
   }
   exo::app::HilOptions o;
-  o.config_path = a.count("config") ? a["config"] : std::string(EXO_RESOURCE_DIR) + "/hw/exo_drives.json";
+  o.config_path =
+      a.count("config") ? a["config"] : std::string(EXO_RESOURCE_DIR) + "/hw/exo_drives.json";
   if (a.count("can-plugin")) o.plugin = a["can-plugin"];
   if (a.count("can-interface")) o.interface = a["can-interface"];
   if (a.count("protocol")) o.protocol_path = a["protocol"];
@@ -139,15 +140,14 @@ int main(int argc, char** argv) {
     bus_options.plugin = options.plugin;
     bus_options.interface = options.interface;
     exo::hw::CanBus bus(bus_options, hil.Participants());
-    std::printf("ready: %zu drives and %zu sensor nodes on %s (%s, SYNC from the master)%s\n",
-                std::size_t{4}, config.sensors.size(), bus.Describe().c_str(),
-                options.config_path.c_str(),
-                options.fault ? (std::string(", fault ") +
-                                 std::string(exo::hw::DriveFaultName(*options.fault)) + " on " +
-                                 options.fault_joint + " at +" + std::to_string(options.fault_at_s) +
-                                 " s")
-                                    .c_str()
-                              : "");
+    std::printf(
+        "ready: %zu drives and %zu sensor nodes on %s (%s, SYNC from the master)%s\n",
+        std::size_t{4}, config.sensors.size(), bus.Describe().c_str(), options.config_path.c_str(),
+        options.fault
+            ? (std::string(", fault ") + std::string(exo::hw::DriveFaultName(*options.fault)) +
+               " on " + options.fault_joint + " at +" + std::to_string(options.fault_at_s) + " s")
+                  .c_str()
+            : "");
     std::fflush(stdout);
     hil.Start();
     std::signal(SIGINT, OnSignal);

@@ -182,7 +182,8 @@ struct Rig {
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p / 100.0 * (v.size() - 1) + 0.5));
+  const std::size_t i =
+      std::min(v.size() - 1, static_cast<std::size_t>(p / 100.0 * (v.size() - 1) + 0.5));
   return v[i];
 }
 
@@ -219,7 +220,8 @@ void BM_CanCycleWithController(benchmark::State& state) {
       interval_us.push_back(Us(syncs[i] - syncs[i - 1]));
       deviation_us.push_back(std::abs(interval_us.back() - 1000.0 * sync_ms));
     }
-    const double sync_hz = (syncs.size() - 1) / std::chrono::duration<double>(syncs.back() - syncs.front()).count();
+    const double sync_hz =
+        (syncs.size() - 1) / std::chrono::duration<double>(syncs.back() - syncs.front()).count();
     // tick -> first RPDO carrying that tick's target on the drives' bus
     const std::vector<Probe::Target> frames = rig.probe.Targets();
     std::vector<double> latency_us;
@@ -232,7 +234,8 @@ void BM_CanCycleWithController(benchmark::State& state) {
       while (f < frames.size() && frames[f].at < a.at) ++f;
       std::size_t g = f;
       while (g < frames.size() && frames[g].counts != a.counts && frames[g].at - a.at < 200ms) ++g;
-      if (g < frames.size() && frames[g].counts == a.counts) latency_us.push_back(Us(frames[g].at - a.at));
+      if (g < frames.size() && frames[g].counts == a.counts)
+        latency_us.push_back(Us(frames[g].at - a.at));
     }
     const double control_hz = snap.ticks / std::chrono::duration<double>(t1 - t0).count();
     state.counters["sync_hz"] = sync_hz;
@@ -277,7 +280,8 @@ void BM_HeartbeatLossReaction(benchmark::State& state) {
     double detected = -1, stopped = -1;
     for (int i = 0; i < 4000 && stopped < 0; ++i) {
       const double now = rig.backend->SessionTimeNow();
-      if (detected < 0 && (rig.backend->Master().LatestActuals().AnyFlags() & kDriveHeartbeatLost)) {
+      if (detected < 0 &&
+          (rig.backend->Master().LatestActuals().AnyFlags() & kDriveHeartbeatLost)) {
         detected = now;
       }
       bool all = true;
@@ -298,7 +302,9 @@ void BM_HeartbeatLossReaction(benchmark::State& state) {
     total.push_back(1000 * (stopped - detected));
     rig.backend->Shutdown();
   }
-  const auto mx = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  const auto mx = [](const std::vector<double>& v) {
+    return *std::max_element(v.begin(), v.end());
+  };
   state.counters["detect_ms_max"] = mx(detect);
   state.counters["detect_ms_p50"] = Percentile(detect, 50);
   state.counters["tick_sees_it_ms_max"] = mx(seen);

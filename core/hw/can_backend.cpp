@@ -114,8 +114,9 @@ void CanBackend::Connect(std::chrono::milliseconds timeout) {
     if (!faults.empty()) {
       text += ": " + faults;
     } else if (phase == "booting") {
-      text += ": no boot-up message; is the exoskeleton powered (or exobalance-drive-sim running "
-              "on this bus)?";
+      text +=
+          ": no boot-up message; is the exoskeleton powered (or exobalance-drive-sim running "
+          "on this bus)?";
     }
     throw CanBackendError(text);
   }
@@ -281,8 +282,9 @@ void CanBackend::CheckDrives(const JointActuals& a, double t) noexcept {
       fault_ = true;
       if (!dropped_reported_[e]) {
         dropped_reported_[e] = true;
-        Raise(t, EventType::kFault, d.error_code, c.node_id, "%s (node %u) not in Operation enabled (%s)",
-              key, unsigned{c.node_id}, Cia402StateName(d.state).data());
+        Raise(t, EventType::kFault, d.error_code, c.node_id,
+              "%s (node %u) not in Operation enabled (%s)", key, unsigned{c.node_id},
+              Cia402StateName(d.state).data());
       }
     }
   }
@@ -388,8 +390,8 @@ void CanBackend::FillBalance(const JointActuals& a, const SensorActuals& sensors
     if (active) {
       Raise(t, EventType::kPerturbationStart, static_cast<int32_t>(cuff.leg), cuff.magnitude,
             "interaction force %.0f N on the %s cuff", cuff.magnitude,
-            cuff.leg == ForceLeg::kRightThigh  ? "right thigh"
-            : cuff.leg == ForceLeg::kLeftThigh ? "left thigh"
+            cuff.leg == ForceLeg::kRightThigh   ? "right thigh"
+            : cuff.leg == ForceLeg::kLeftThigh  ? "left thigh"
             : cuff.leg == ForceLeg::kRightShank ? "right shank"
                                                 : "left shank");
     } else {

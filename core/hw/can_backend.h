@@ -70,15 +70,15 @@ struct CanBackendOptions {
   std::shared_ptr<const ReferenceGait> gait;
   double start_phase = 0;
   LegGeometry leg;
-  double cell_load_threshold_kpa = 5;      ///< an insole cell carries load above this
-  double interaction_min_force_n = 10;     ///< f_min: below it no interaction is active
-  double stale_timeout_s = 0.05;  ///< flagged stale (no TPDO for 3 SYNC) this long: bus error
+  double cell_load_threshold_kpa = 5;   ///< an insole cell carries load above this
+  double interaction_min_force_n = 10;  ///< f_min: below it no interaction is active
+  double stale_timeout_s = 0.05;        ///< flagged stale (no TPDO for 3 SYNC) this long: bus error
   /// statusword bit 13 (beyond the drive's following window) without a break this long: fault.
   /// Long enough for the lag of normal walking (a hip without velocity feed-forward lags its
   /// target by > 0.05 rad for ~0.4 s of each swing at 50 Hz); a stuck joint is caught at once
   /// by CSP bit 12.
   double following_error_timeout_s = 1.0;
-  int debounce_ticks = 2;                  ///< b follows the raw estimate after this many ticks
+  int debounce_ticks = 2;  ///< b follows the raw estimate after this many ticks
 };
 
 /// When the safety chain acted (session time, s; negative: not yet).

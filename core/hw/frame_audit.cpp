@@ -20,7 +20,8 @@ FrameAudit::FrameAudit(const HwConfig& config) : config_(config) {
 int FrameAudit::PdoLength(const NodeInfo& node, int pdo, bool tpdo) const {
   switch (node.kind) {
     case NodeKind::kDrive: {
-      const DriveProfile& p = config_.ProfileOf(config_.drives[static_cast<std::size_t>(node.index)]);
+      const DriveProfile& p =
+          config_.ProfileOf(config_.drives[static_cast<std::size_t>(node.index)]);
       const std::vector<PdoMap>& maps = tpdo ? p.tpdo : p.rpdo;
       if (pdo < 0 || pdo >= static_cast<int>(maps.size()) || maps[pdo].count == 0) {
         return -1;
@@ -31,7 +32,8 @@ int FrameAudit::PdoLength(const NodeInfo& node, int pdo, bool tpdo) const {
       if (!tpdo || pdo > 1) {
         return -1;
       }
-      const PdoMap m = InsolePdoMap(pdo, config_.sensors[static_cast<std::size_t>(node.index)].cells);
+      const PdoMap m =
+          InsolePdoMap(pdo, config_.sensors[static_cast<std::size_t>(node.index)].cells);
       return m.count == 0 ? -1 : m.Bytes();
     }
     case NodeKind::kCuff:
@@ -45,7 +47,9 @@ FrameVerdict FrameAudit::Check(const CanFrame& f) const {
   const CobInfo cob = DecodeCobId(f.id);
   const NodeInfo none;
   const NodeInfo& node = cob.node <= kMaxNodeId ? nodes_[cob.node] : none;
-  const auto length = [&](bool ok) { return ok ? FrameVerdict::kNone : FrameVerdict::kWrongLength; };
+  const auto length = [&](bool ok) {
+    return ok ? FrameVerdict::kNone : FrameVerdict::kWrongLength;
+  };
   if (f.rtr) {
     return cob.function == CobFunction::kUnknown ? FrameVerdict::kUnknownId : FrameVerdict::kRemote;
   }

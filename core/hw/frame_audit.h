@@ -23,13 +23,13 @@ namespace exo::hw {
 
 /// What the audit found so far.
 struct FrameAuditStats {
-  uint64_t frames = 0;          ///< frames seen (received and sent by this bus's participants)
-  uint64_t unknown_id = 0;      ///< no configured node/service uses this COB-ID
-  uint64_t wrong_length = 0;    ///< DLC differs from the service's / PDO map's length
-  uint64_t remote = 0;          ///< RTR frames (not used by this CANopen network)
-  uint64_t bad_content = 0;     ///< e.g. a heartbeat with an undefined NMT state
-  uint32_t last_id = 0;         ///< identifier of the last anomaly
-  uint8_t last_len = 0;         ///< its DLC
+  uint64_t frames = 0;        ///< frames seen (received and sent by this bus's participants)
+  uint64_t unknown_id = 0;    ///< no configured node/service uses this COB-ID
+  uint64_t wrong_length = 0;  ///< DLC differs from the service's / PDO map's length
+  uint64_t remote = 0;        ///< RTR frames (not used by this CANopen network)
+  uint64_t bad_content = 0;   ///< e.g. a heartbeat with an undefined NMT state
+  uint32_t last_id = 0;       ///< identifier of the last anomaly
+  uint8_t last_len = 0;       ///< its DLC
   uint64_t Anomalies() const { return unknown_id + wrong_length + remote + bad_content; }
 };
 

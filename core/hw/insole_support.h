@@ -12,9 +12,8 @@
 //  - XCoM: pelvis (as the centre of mass) + pelvis odometry velocity / ω0, ω0 = √(g / height).
 // Pure functions and fixed-size types: the control tick calls them without allocating.
 
-#include <array>
-
 #include <Eigen/Core>
+#include <array>
 
 #include "core/geometry/convex_polygon.h"
 #include "core/hw/canopen_master.h"

@@ -42,7 +42,9 @@ Result Cli(const QStringList& args, int timeout_ms = 120000) {
 }
 
 QString Describe(const Result& r) {
-  return QString("exit %1\nstdout: %2\nstderr: %3").arg(r.code).arg(r.out.left(3000), r.err.left(3000));
+  return QString("exit %1\nstdout: %2\nstderr: %3")
+      .arg(r.code)
+      .arg(r.out.left(3000), r.err.left(3000));
 }
 
 QString ScratchTemplate() {
@@ -55,8 +57,8 @@ QString ScratchTemplate() {
 class DriveSim {
  public:
   explicit DriveSim(const QStringList& extra = {}) {
-    interface_ = QString::fromStdString(
-        exo::hw::test::VirtualCanInterface(exo::hw::test::FreeLocalPort()));
+    interface_ =
+        QString::fromStdString(exo::hw::test::VirtualCanInterface(exo::hw::test::FreeLocalPort()));
     process_.setProcessChannelMode(QProcess::SeparateChannels);
     process_.start(QStringLiteral(EXO_DRIVE_SIM),
                    QStringList{"--can-plugin", "virtualcan", "--can-interface", interface_,
@@ -128,15 +130,15 @@ class CanSessionTest : public QObject {
     QVERIFY2(QFile::exists(QStringLiteral(EXO_DRIVE_SIM)), EXO_DRIVE_SIM);
     QVERIFY(tmp_.isValid());
     db_ = tmp_.filePath("clinic.db");
-    const Result r = Cli({"patient", "add", "--db", db_, "--code", "P-CAN", "--name", "Bus Test",
-                          "--birth-year", "1970", "--sex", "female", "--height-m", "1.70",
-                          "--weight-kg", "68"});
+    const Result r =
+        Cli({"patient", "add", "--db", db_, "--code", "P-CAN", "--name", "Bus Test", "--birth-year",
+             "1970", "--sex", "female", "--height-m", "1.70", "--weight-kg", "68"});
     QVERIFY2(r.code == 0, qPrintable(Describe(r)));
   }
 
   void usageErrorsOfTheCanBackend() {
-    Result r = Cli({"session", "run", "--db", db_, "--controller", "position", "--backend",
-                    "sim", "--can-plugin", "virtualcan"});
+    Result r = Cli({"session", "run", "--db", db_, "--controller", "position", "--backend", "sim",
+                    "--can-plugin", "virtualcan"});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains("need --backend can"), qPrintable(Describe(r)));
     r = Cli({"session", "run", "--db", db_, "--controller", "position", "--backend", "can",
@@ -153,10 +155,10 @@ class CanSessionTest : public QObject {
     QVERIFY2(sim.WaitFor("ready:", 60000), qPrintable(sim.Output()));
     // the 500 Hz bus (2 ms SYNC) with the controller at its own 50 Hz
     const QString config = QStringLiteral(EXO_RESOURCE_DIR) + "/hw/exo_drives_sync2ms.json";
-    const Result run = Cli({"session", "run", "--db", db_, "--patient", "P-CAN", "--controller",
-                            "position", "--seconds", "3", "--backend", "can", "--can-plugin",
-                            "virtualcan", "--can-interface", sim.interface(), "--hw-config",
-                            config, "--json"});
+    const Result run =
+        Cli({"session", "run", "--db", db_, "--patient", "P-CAN", "--controller", "position",
+             "--seconds", "3", "--backend", "can", "--can-plugin", "virtualcan", "--can-interface",
+             sim.interface(), "--hw-config", config, "--json"});
     QVERIFY2(run.code == 0, qPrintable(Describe(run) + "\ndrive sim:\n" + sim.Output()));
     qInfo("%s", qPrintable(run.err.trimmed()));
     const QJsonObject j = Json(run);
@@ -176,7 +178,8 @@ class CanSessionTest : public QObject {
     QVERIFY(sim.WaitFor("model reset at phase", 1000));
 
     const int id = j["session_id"].toInt();
-    const Result show = Cli({"session", "show", "--db", db_, "--id", QString::number(id), "--json"});
+    const Result show =
+        Cli({"session", "show", "--db", db_, "--id", QString::number(id), "--json"});
     QVERIFY2(show.code == 0, qPrintable(Describe(show)));
     const QJsonObject s = Json(show);
     QCOMPARE(s["samples"].toInt(), samples);
@@ -203,9 +206,12 @@ class CanSessionTest : public QObject {
     QTest::addColumn<QString>("fault");
     QTest::addColumn<QString>("safety");
     QTest::addColumn<QString>("detail");
-    QTest::newRow("heartbeat-loss") << "heartbeat-loss" << "heartbeat lost"
+    QTest::newRow("heartbeat-loss") << "heartbeat-loss"
+                                    << "heartbeat lost"
                                     << "right_knee (node 3) heartbeat lost";
-    QTest::newRow("emcy") << "emcy" << "emergency (EMCY)" << "EMCY 0x2310";
+    QTest::newRow("emcy") << "emcy"
+                          << "emergency (EMCY)"
+                          << "EMCY 0x2310";
   }
 
   void injectedFaultStopsTheSession() {
@@ -214,8 +220,8 @@ class CanSessionTest : public QObject {
     QFETCH(QString, detail);
     DriveSim sim({"--fault", fault, "--fault-at", "1.0"});
     QVERIFY2(sim.WaitFor("ready:", 60000), qPrintable(sim.Output()));
-    const Result run = Cli({"session", "run", "--db", db_, "--controller", "position",
-                            "--seconds", "8", "--backend", "can", "--can-plugin", "virtualcan",
+    const Result run = Cli({"session", "run", "--db", db_, "--controller", "position", "--seconds",
+                            "8", "--backend", "can", "--can-plugin", "virtualcan",
                             "--can-interface", sim.interface(), "--json"});
     QVERIFY2(run.code == 0, qPrintable(Describe(run) + "\n" + sim.Output()));
     const QJsonObject j = Json(run);
@@ -237,10 +243,9 @@ class CanSessionTest : public QObject {
     DriveSim sim;
     QVERIFY2(sim.WaitFor("ready:", 60000), qPrintable(sim.Output()));
     QProcess cli;
-    cli.start(QStringLiteral(EXO_CLI),
-              {"session", "run", "--db", db_, "--controller", "position", "--seconds", "30",
-               "--backend", "can", "--can-plugin", "virtualcan", "--can-interface",
-               sim.interface()});
+    cli.start(QStringLiteral(EXO_CLI), {"session", "run", "--db", db_, "--controller", "position",
+                                        "--seconds", "30", "--backend", "can", "--can-plugin",
+                                        "virtualcan", "--can-interface", sim.interface()});
     QVERIFY(cli.waitForStarted(10000));
     QVERIFY2(sim.WaitFor("model reset at phase", 30000), qPrintable(sim.Output()));
     QTest::qWait(1000);  // walking under the master's set-points

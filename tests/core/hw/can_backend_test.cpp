@@ -4,6 +4,8 @@
 // each injected drive fault through the SessionRunner's safety chain to a quick stop, and
 // malformed or unexpected frames counted and ignored. This thread is the control thread.
 
+#include "core/hw/can_backend.h"
+
 #include <QLoggingCategory>
 #include <QtTest>
 #include <cmath>
@@ -12,7 +14,6 @@
 #include <thread>
 
 #include "core/control/controller.h"
-#include "core/hw/can_backend.h"
 #include "core/hw/cob_id.h"
 #include "core/hw/sdo_abort.h"
 #include "core/hw/sdo_codec.h"
@@ -167,12 +168,12 @@ struct Rig {
   std::unique_ptr<CanBus> sim_bus;
   std::unique_ptr<CanBackend> backend;
 
-  Rig(const std::string& interface, exo::hw::CanBackendOptions o = {},
-      HwConfig c = ShippedConfig(), bool with_drives = true)
+  Rig(const std::string& interface, exo::hw::CanBackendOptions o = {}, HwConfig c = ShippedConfig(),
+      bool with_drives = true)
       : config(Configure(std::move(c), interface)), nodes(MakeNodes(config, o.gait != nullptr)) {
     if (with_drives) {
-      sim_bus = std::make_unique<CanBus>(CanBusOptions::FromSettings(config.bus),
-                                         nodes.Participants());
+      sim_bus =
+          std::make_unique<CanBus>(CanBusOptions::FromSettings(config.bus), nodes.Participants());
     }
     backend = std::make_unique<CanBackend>(config, o);
   }
@@ -187,8 +188,8 @@ struct Rig {
 // ticks Read + Apply(targets) on absolute deadlines for `ticks` control periods
 void Tick(CanBackend& b, const exo::JointTargets& t, int ticks, exo::RobotState* s) {
   auto next = Clock::now();
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(b.ControlPeriod()));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(b.ControlPeriod()));
   for (int k = 0; k < ticks; ++k) {
     b.Read(s);
     b.Apply(t);
@@ -327,8 +328,9 @@ class CanBackendTest : public QObject {
     QCOMPARE(rig.drive(ExoJoint::kLeftKnee).Status().target_counts, -20861);
     QCOMPARE(rig.backend->Read(&s), BackendStatus::kOk);
     for (std::size_t e = 0; e < kExoJointCount; ++e) {
-      QVERIFY2(std::abs(s.q[kExoJointIndex[e]] - q[e]) < 2e-4,
-               qPrintable(QString("joint %1: %2 vs %3").arg(e).arg(s.q[kExoJointIndex[e]]).arg(q[e])));
+      QVERIFY2(
+          std::abs(s.q[kExoJointIndex[e]] - q[e]) < 2e-4,
+          qPrintable(QString("joint %1: %2 vs %3").arg(e).arg(s.q[kExoJointIndex[e]]).arg(q[e])));
       QVERIFY(std::abs(s.qd[kExoJointIndex[e]]) < 0.01);
     }
     // the wearer's joints come from the reference when a gait is given, else stay zero
@@ -350,7 +352,7 @@ class CanBackendTest : public QObject {
     QVERIFY2(std::abs(s.cop.x() - (heel_x + (100 * 0.02 + 300 * 0.17) / 400)) < 1e-6,
              qPrintable(QString("cop x %1").arg(s.cop.x())));
     QVERIFY(std::abs(s.cop.y() - (-0.084887 + (100 * 0.015 + 300 * 0.03) / 400)) < 1e-6);
-    QCOMPARE(s.zmp, s.cop);  // no IMU: the CoP stands in
+    QCOMPARE(s.zmp, s.cop);              // no IMU: the CoP stands in
     QCOMPARE(int(s.support.size()), 2);  // two loaded cells: a segment, no area
     QVERIFY(!s.inside);
     QVERIFY(std::isinf(s.zmp_support_scale));
@@ -364,7 +366,8 @@ class CanBackendTest : public QObject {
     QCOMPARE(s.force_f_max, 65.0);
     QVERIFY(s.perturbed);
     const std::vector<exo::SessionEvent> ev = Drain(*rig.backend);
-    QVERIFY(Has(ev, EventType::kPerturbationStart, "interaction force 32 N on the right shank cuff"));
+    QVERIFY(
+        Has(ev, EventType::kPerturbationStart, "interaction force 32 N on the right shank cuff"));
 
     // the whole right insole loaded: an area, the CoP inside it, b = 1 after the debounce
     kpa.fill(50);
@@ -458,8 +461,10 @@ class CanBackendTest : public QObject {
         if (silent_or_faulty && static_cast<int>(j) == joint) continue;
         all &= rig.nodes.drives[j]->Status().state == Cia402State::kQuickStopActive;
       }
-      if (all) quick_stop_s = rig.backend->SessionTimeNow();
-      else std::this_thread::sleep_for(1ms);
+      if (all)
+        quick_stop_s = rig.backend->SessionTimeNow();
+      else
+        std::this_thread::sleep_for(1ms);
     }
     for (const exo::SessionEvent& e : Drain(*rig.backend)) sink.PushEvent(e);
     QCOMPARE(outcome, exo::SessionOutcome::kFault);
@@ -482,14 +487,16 @@ class CanBackendTest : public QObject {
     const double period = rig.backend->ControlPeriod();
     // detection: by the master (its event) or by the backend's own check (seen in Read)
     const double detected_s = std::min(detail_event->time_s, rt.condition_seen_s);
-    qInfo("%s: injected %.3f s, detected %.0f ms later, seen by the control tick %.1f ms after "
-          "detection, hold %.2f ms after that, drives in quick stop %.1f ms after the hold "
-          "(runner returned %.1f ms after the hold)",
-          qPrintable(fault), injected_s, 1000 * (detected_s - injected_s),
-          1000 * (rt.condition_seen_s - detected_s), 1000 * (rt.hold_s - rt.condition_seen_s),
-          1000 * (quick_stop_s - rt.hold_s), 1000 * (returned_s - rt.hold_s));
+    qInfo(
+        "%s: injected %.3f s, detected %.0f ms later, seen by the control tick %.1f ms after "
+        "detection, hold %.2f ms after that, drives in quick stop %.1f ms after the hold "
+        "(runner returned %.1f ms after the hold)",
+        qPrintable(fault), injected_s, 1000 * (detected_s - injected_s),
+        1000 * (rt.condition_seen_s - detected_s), 1000 * (rt.hold_s - rt.condition_seen_s),
+        1000 * (quick_stop_s - rt.hold_s), 1000 * (returned_s - rt.hold_s));
     if (kind == DriveFault::kHeartbeatLoss) {
-      QVERIFY2(detected_s - injected_s <= 0.300, qPrintable(QString::number(detected_s - injected_s)));
+      QVERIFY2(detected_s - injected_s <= 0.300,
+               qPrintable(QString::number(detected_s - injected_s)));
     }
     // the reaction in the tick that sees the condition, within one control period of detection
     // (a few ms of slack: this machine is shared and the tick is not phase-locked to the bus)
@@ -515,18 +522,18 @@ class CanBackendTest : public QObject {
       injector.Queue(f);
       expected += counted ? 1 : 0;
     };
-    queue(CanFrame::Make(0x123, {1, 2, 3, 4, 5, 6, 7, 8}));            // unknown COB-ID
-    queue(CanFrame::Make(TpdoCobId(0, 1), {0x37, 0x16, 0x99}));          // TPDO1 too short
-    queue(CanFrame::Make(TpdoCobId(3, 1), {1, 2}));                      // TPDO4: not mapped
-    queue(CanFrame::Make(HeartbeatCobId(2), {}));                        // heartbeat without state
-    queue(CanFrame::Make(HeartbeatCobId(2), {0x42}));                    // undefined NMT state
-    queue(CanFrame::Make(EmcyCobId(3), {0x10, 0x23}));                   // EMCY too short
+    queue(CanFrame::Make(0x123, {1, 2, 3, 4, 5, 6, 7, 8}));      // unknown COB-ID
+    queue(CanFrame::Make(TpdoCobId(0, 1), {0x37, 0x16, 0x99}));  // TPDO1 too short
+    queue(CanFrame::Make(TpdoCobId(3, 1), {1, 2}));              // TPDO4: not mapped
+    queue(CanFrame::Make(HeartbeatCobId(2), {}));                // heartbeat without state
+    queue(CanFrame::Make(HeartbeatCobId(2), {0x42}));            // undefined NMT state
+    queue(CanFrame::Make(EmcyCobId(3), {0x10, 0x23}));           // EMCY too short
     // well-formed but unasked for: an SDO answer with no request (ignored, not an anomaly)
     queue(CanFrame::Make(SdoTxCobId(4), {0x60, 0, 0, 0, 0, 0, 0, 0}), false);
-    queue(CanFrame::Make(kCobNmt, {0x81}));                              // NMT without node id
+    queue(CanFrame::Make(kCobNmt, {0x81}));  // NMT without node id
     CanFrame rtr = CanFrame::Make(TpdoCobId(0, 2), {});
     rtr.rtr = true;
-    queue(rtr);                                                          // remote frame
+    queue(rtr);                                         // remote frame
     queue(CanFrame::Make(0x1ABCDE, {1, 2, 3}), false);  // 29-bit: dropped by CanBus, uncounted
     std::mt19937 rng(7);
     for (int i = 0; i < 200; ++i) {  // garbage on nodes nobody configured (0x40..0x7E)

@@ -1,7 +1,7 @@
 // exobalance-cli session run --db FILE [--patient CODE] [--protocol NAME|FILE] --controller NAME
 //     [--seconds S | --cycles N] [--seed N] [--friction F] [--bws SHARE] [--phase P] [--by WHO]
-//     [--notes TEXT] [--realtime] [--json] [--backend sim] [--model FILE]
-//     [--wearer auto|reference|bdmg]
+//     [--notes TEXT] [--realtime] [--json] [--backend sim|can] [--model FILE]
+//     [--wearer auto|reference|bdmg] [--can-plugin P --can-interface I --hw-config FILE]
 // exobalance-cli session list --db FILE [--patient CODE] [--json]
 // exobalance-cli session show --db FILE --id N [--json]
 //
@@ -118,7 +118,8 @@ double MetricOr(const std::vector<MetricValue>& metrics, const std::string& name
 int Run(const std::vector<std::string>& argv) {
   const Args args(argv,
                   {"db", "patient", "protocol", "controller", "seconds", "cycles", "seed",
-                   "friction", "bws", "phase", "by", "notes", "backend", "model", "wearer"},
+                   "friction", "bws", "phase", "by", "notes", "backend", "model", "wearer",
+                   "can-plugin", "can-interface", "hw-config"},
                   {"realtime", "json"});
   // --- every input checked before anything is written ---
   const std::string who = Actor(args);
@@ -156,7 +157,7 @@ int Run(const std::vector<std::string>& argv) {
     params.duration_s = seconds;
   }
   request.session.start_phase = args.Number("phase", 0, 0, 0.999999);
-  request.session.realtime = args.Flag("realtime");
+  request.session.realtime = args.Flag("realtime") || backend.mode == SessionMode::kHardware;
   request.seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
   request.friction = args.Number("friction", 1.0, limits::kMinFriction, limits::kMaxFriction);
   request.body_weight_support = args.Number("bws", 0.0, 0.0, 0.5);

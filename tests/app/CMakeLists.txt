@@ -7,3 +7,9 @@ add_dependencies(cli_test exobalance-cli)
 exo_add_test(session_cli_test SOURCES session_cli_test.cpp LIBS exo::database LABELS app TIMEOUT 300)
 target_compile_definitions(session_cli_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>")
 add_dependencies(session_cli_test exobalance-cli)
+# sessions on hardware: exobalance-drive-sim as a separate process, the CLI's --backend can
+exo_add_test(can_session_test SOURCES can_session_test.cpp LIBS Qt6::Core LABELS "app;virtualcan"
+  TIMEOUT 300)
+target_compile_definitions(can_session_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>"
+  EXO_DRIVE_SIM="$<TARGET_FILE:exobalance-drive-sim>")
+add_dependencies(can_session_test exobalance-cli exobalance-drive-sim)

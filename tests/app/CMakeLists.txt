@@ -13,3 +13,5 @@ exo_add_test(can_session_test SOURCES can_session_test.cpp LIBS Qt6::Core LABELS
 target_compile_definitions(can_session_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>"
   EXO_DRIVE_SIM="$<TARGET_FILE:exobalance-drive-sim>")
 add_dependencies(can_session_test exobalance-cli exobalance-drive-sim)
+# the shipped BDMG loads against the spec and does what its model card says
+exo_add_test(shipped_model_test SOURCES shipped_model_test.cpp LIBS exo_app_wiring LABELS app TIMEOUT 300)

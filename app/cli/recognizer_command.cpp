@@ -10,6 +10,7 @@
 // model's metadata); --json prints {"balance": {...}, "compliance": {...}} with the accuracy,
 // precision and recall of the abnormal class and the number of held-out samples.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -119,6 +120,19 @@ int Evaluate(const Args& args) {
     const BinaryMetrics m = EvaluateRecognizerNetwork(*model, set, split.test);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     j[name] = MetricsJson(m);
+    // baselines on the same held-out samples: the majority class, and persistence (the next
+    // step's condition equals this step's)
+    BinaryMetrics persistence;
+    int64_t abnormal = 0;
+    for (Eigen::Index i : split.test) {
+      const auto k = static_cast<std::size_t>(i);
+      persistence.Add(set.abnormal[k] != 0, set.abnormal_now[k] != 0);
+      abnormal += set.abnormal[k];
+    }
+    const double n = static_cast<double>(split.test.size());
+    j[name]["baselines"] = {
+        {"majority_class_accuracy", n > 0 ? Number(std::max<double>(abnormal, n - abnormal) / n) : nlohmann::json()},
+        {"persistence", MetricsJson(persistence, false)}};
     j[name]["train_samples"] = split.train.size();
     j[name]["batch_forward_us_per_sample"] =
         split.test.empty() ? nlohmann::json() : Number(1e6 * seconds / static_cast<double>(split.test.size()));

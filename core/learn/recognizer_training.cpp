@@ -44,6 +44,7 @@ RecognizerDataset MakeBalanceDataset(std::span<const ProcessSample> samples,
     d.episode_keys.push_back(keys[picked[static_cast<std::size_t>(k)]]);
     d.abnormal.push_back(s.ImbalanceNext() ? 1 : 0);
     d.leg_now.push_back(s.input.force_leg);
+    d.abnormal_now.push_back(s.inside ? 0 : 1);
   }
   return d;
 }
@@ -67,6 +68,9 @@ RecognizerDataset MakeComplianceDataset(std::span<const ProcessSample> samples,
     d.episode_keys.push_back(keys[picked[static_cast<std::size_t>(k)]]);
     d.abnormal.push_back(s.OverloadNext() ? 1 : 0);
     d.leg_now.push_back(s.input.force_leg);
+    const double f_now = std::sqrt(s.input.force[0] * s.input.force[0] + s.input.force[1] * s.input.force[1] +
+                                   s.input.force[2] * s.input.force[2]);
+    d.abnormal_now.push_back(f_now > ComplianceToleranceN(s.input.force_leg) ? 1 : 0);
   }
   return d;
 }

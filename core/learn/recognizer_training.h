@@ -31,6 +31,9 @@ struct RecognizerDataset {
   std::vector<int64_t> episode_keys;     ///< split key of each sample
   std::vector<uint8_t> abnormal;         ///< label's abnormal class (1) per sample
   std::vector<ForceLeg> leg_now;         ///< loaded segment at t (compliance threshold)
+  /// the abnormal condition at t itself (b_t = 0; |F_t| above tolerance): the persistence
+  /// baseline "the next step is as this one", against which a predictor must be judged
+  std::vector<uint8_t> abnormal_now;
   Eigen::Index size() const { return features.cols(); }
 };
 

@@ -9,7 +9,11 @@
 // simulation or the drive I/O keeps the rest of the period. PSO (offline, dataset generation)
 // is measured for scale: one abnormal sample, Table 6 (100 particles, 200 iterations, no early
 // termination).
-// Re-run: `build/bench/optimal_gait_bench --benchmark_repetitions=5`.
+// Measured 2026-12-13 on this machine (2 cores shared with the BDMG training, load 2.3, Release,
+// nice 15; median of 3): flagged tick 81 µs wall / 81 µs CPU, unflagged 64 / 53 µs, recognizer
+// (both networks) 16 / 14 µs, corrector forward 19 / 19 µs; PSO per sample 285 / 273 ms.
+// Under load 7 (parallel builds): flagged tick 561 µs wall / 122 µs CPU. Either way < 3 % of
+// the 20 ms period. Re-run: `build/bench/optimal_gait_bench --benchmark_repetitions=5`.
 
 #include <benchmark/benchmark.h>
 

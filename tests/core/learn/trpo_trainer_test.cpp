@@ -94,7 +94,7 @@ class TrpoTrainerTest : public QObject {
     QCOMPARE(stats.back().total_steps, int64_t{iterations * 2000});
     int accepted = 0;
     for (const IterationStats& s : stats) {
-      QVERIFY(s.kl <= 0.02);
+      QVERIFY(s.kl <= 1.5 * 0.02);  // the line search's acceptance bound, 1.5 max_kl
       QVERIFY(s.episodes_finished > 0);
       accepted += s.step_accepted ? 1 : 0;
     }

@@ -83,7 +83,8 @@ class TrpoUpdateTest : public QObject {
     // with the full batch the quadratic model is good and the first step fits; a subsample's
     // Fisher is noisier and may need a halving (KL / 4)
     const double lowest = fvp_fraction == 1.0 ? 0.5 : 0.2;
-    QVERIFY2(r.kl <= config.max_kl && r.kl > lowest * config.max_kl,
+    // the line search accepts up to 1.5 max_kl (core/learn/trpo_update.cpp, as OpenAI baselines)
+    QVERIFY2(r.kl <= 1.5 * config.max_kl && r.kl > lowest * config.max_kl,
              (std::to_string(r.kl) + ", backtracks " + std::to_string(r.backtracks)).c_str());
     QVERIFY(r.surrogate_improvement > 0);
     QVERIFY(r.expected_improvement > 0);

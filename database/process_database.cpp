@@ -159,22 +159,27 @@ ProcessDatabase::ProcessDatabase(const std::string& path) : path_(path) {
       application_id = QueryInt64(*this, "PRAGMA application_id");
     } catch (const DatabaseError& e) {
       if ((e.sqlite_code() & 0xff) == SQLITE_NOTADB) {
-        throw DatabaseError("file " + path_ + " is not an ExoBalance process database: it is not an "
-                            "SQLite file (" + e.what() + ")", e.sqlite_code());
+        throw DatabaseError("file " + path_ +
+                                " is not an ExoBalance process database: it is not an "
+                                "SQLite file (" +
+                                e.what() + ")",
+                            e.sqlite_code());
       }
       throw;
     }
     const int64_t version = QueryInt64(*this, "PRAGMA user_version");
     const int64_t objects = QueryInt64(*this, "SELECT count(*) FROM sqlite_schema");
     if (application_id != kApplicationId && (application_id != 0 || version != 0 || objects != 0)) {
-      throw DatabaseError("file " + path_ + " is not an ExoBalance process database (application_id " +
-                          std::to_string(application_id) + ", user_version " + std::to_string(version) +
-                          ", " + std::to_string(objects) + " schema objects); it was not changed");
+      throw DatabaseError(
+          "file " + path_ + " is not an ExoBalance process database (application_id " +
+          std::to_string(application_id) + ", user_version " + std::to_string(version) + ", " +
+          std::to_string(objects) + " schema objects); it was not changed");
     }
     const int latest = kProcessMigrations.back().version;
     if (version > latest) {
       throw DatabaseError("file " + path_ + " was written by a newer ExoBalance (process schema " +
-                          std::to_string(version) + ", this build supports " + std::to_string(latest) + ")");
+                          std::to_string(version) + ", this build supports " +
+                          std::to_string(latest) + ")");
     }
     if (path != ":memory:") {
       Statement journal = Prepare("PRAGMA journal_mode = WAL");
@@ -195,8 +200,9 @@ ProcessDatabase::ProcessDatabase(const std::string& path) : path_(path) {
         Exec("PRAGMA user_version = " + std::to_string(m.version));
         tx.Commit();
       } catch (const DatabaseError& e) {
-        throw DatabaseError("file " + path_ + ": process migration " + std::to_string(m.version) + " (" +
-                            std::string(m.description) + ") failed: " + e.what(), e.sqlite_code());
+        throw DatabaseError("file " + path_ + ": process migration " + std::to_string(m.version) +
+                                " (" + std::string(m.description) + ") failed: " + e.what(),
+                            e.sqlite_code());
       }
     }
     schema_version_ = static_cast<int>(QueryInt64(*this, "PRAGMA user_version"));
@@ -209,7 +215,9 @@ ProcessDatabase::ProcessDatabase(const std::string& path) : path_(path) {
 
 ProcessDatabase::~ProcessDatabase() { sqlite3_close_v2(db_); }
 
-Statement ProcessDatabase::Prepare(std::string_view sql) const { return Statement(db_, sql, path_); }
+Statement ProcessDatabase::Prepare(std::string_view sql) const {
+  return Statement(db_, sql, path_);
+}
 
 void ProcessDatabase::Exec(std::string_view sql) const {
   char* message = nullptr;
@@ -227,11 +235,12 @@ void ProcessDatabase::Exec(std::string_view sql) const {
 int64_t ProcessDatabase::InsertRun(const DatasetRunInfo& r) {
   Statement s = Prepare(
       "INSERT INTO dataset_runs (source, policy_path, policy_crc32, stochastic, balance_period, "
-      "compliance_period, seed, code_version, note, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "compliance_period, seed, code_version, note, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, "
+      "?)");
   // seeds are u64; SQLite integers are i64: stored bit for bit
   s.BindAll(static_cast<int>(r.source), r.policy_path, static_cast<int64_t>(r.policy_crc32),
-            r.stochastic ? 1 : 0, r.balance_period, r.compliance_period, static_cast<int64_t>(r.seed),
-            r.code_version, r.note, UtcNow());
+            r.stochastic ? 1 : 0, r.balance_period, r.compliance_period,
+            static_cast<int64_t>(r.seed), r.code_version, r.note, UtcNow());
   s.Run();
   return sqlite3_last_insert_rowid(db_);
 }
@@ -240,7 +249,8 @@ void ProcessDatabase::InsertTransitions(int64_t run_id, std::span<const ProcessS
   std::string placeholders = "?";
   for (int i = 1; i < kTransitionColumnCount; ++i) placeholders += ", ?";
   WriteTransaction tx(*this, db_);
-  Statement s = Prepare("INSERT INTO transitions (" + TransitionColumns() + ") VALUES (" + placeholders + ")");
+  Statement s = Prepare("INSERT INTO transitions (" + TransitionColumns() + ") VALUES (" +
+                        placeholders + ")");
   for (const ProcessSample& p : samples) {
     const RecognizerInput& in = p.input;
     int k = 1;
@@ -274,7 +284,8 @@ void ProcessDatabase::InsertTransitions(int64_t run_id, std::span<const ProcessS
 
 std::vector<DatasetRunRecord> ProcessDatabase::Runs() const {
   Statement s = Prepare(
-      "SELECT id, source, policy_path, policy_crc32, stochastic, balance_period, compliance_period, "
+      "SELECT id, source, policy_path, policy_crc32, stochastic, balance_period, "
+      "compliance_period, "
       "seed, code_version, note, created_at FROM dataset_runs ORDER BY id");
   std::vector<DatasetRunRecord> runs;
   while (s.Step()) {
@@ -295,10 +306,11 @@ std::vector<DatasetRunRecord> ProcessDatabase::Runs() const {
   return runs;
 }
 
-std::vector<StoredTransition> ProcessDatabase::LoadTransitions(uint32_t sets_mask,
-                                                               std::optional<ProcessSource> source) const {
-  std::string sql = "SELECT t.id, r.source, " + TransitionColumns() +
-                    " FROM transitions t JOIN dataset_runs r ON r.id = t.run_id WHERE (t.sets & ?) != 0";
+std::vector<StoredTransition> ProcessDatabase::LoadTransitions(
+    uint32_t sets_mask, std::optional<ProcessSource> source) const {
+  std::string sql =
+      "SELECT t.id, r.source, " + TransitionColumns() +
+      " FROM transitions t JOIN dataset_runs r ON r.id = t.run_id WHERE (t.sets & ?) != 0";
   // column names of the join are unambiguous except id, selected as t.id
   if (source) sql += " AND r.source = ?";
   sql += " ORDER BY t.id";
@@ -358,7 +370,8 @@ void ProcessDatabase::StoreCorrections(std::span<const CorrectionRecord> records
 
 std::vector<CorrectionRecord> ProcessDatabase::LoadCorrections() const {
   Statement s = Prepare(
-      "SELECT transition_id, z_right_hip, z_left_hip, z_right_knee, z_left_knee, objective, r_b, r_s, "
+      "SELECT transition_id, z_right_hip, z_left_hip, z_right_knee, z_left_knee, objective, r_b, "
+      "r_s, "
       "original_objective, iterations, evaluations, terminated, seed, recognizer FROM corrections "
       "ORDER BY transition_id");
   std::vector<CorrectionRecord> out;

@@ -52,18 +52,18 @@ struct CorrectionRecord {
   double original_objective = 0;           ///< f_z of the BDMG command X
   int iterations = 0;
   int64_t evaluations = 0;
-  bool terminated = false;                 ///< reached the termination fitness
+  bool terminated = false;  ///< reached the termination fitness
   uint64_t seed = 0;
-  std::string recognizer;                  ///< which recognizer scored it (file CRCs)
+  std::string recognizer;  ///< which recognizer scored it (file CRCs)
 };
 
 /// Per-source class balance of the stored data.
 struct ProcessSourceSummary {
   ProcessSource source = ProcessSource::kEvaluation;
   int64_t runs = 0, episodes = 0, samples = 0;
-  int64_t balance_samples = 0, imbalance_next = 0;      ///< balance set; g = 0
-  int64_t compliance_samples = 0, overload_next = 0;    ///< compliance set; f above tolerance
-  int64_t force_active = 0;                             ///< compliance set with a force at t
+  int64_t balance_samples = 0, imbalance_next = 0;    ///< balance set; g = 0
+  int64_t compliance_samples = 0, overload_next = 0;  ///< compliance set; f above tolerance
+  int64_t force_active = 0;                           ///< compliance set with a force at t
 };
 
 /// One connection to a process database. Opening creates the file if needed, refuses a file

@@ -64,7 +64,8 @@ std::vector<std::size_t> AbnormalIndices(const LoadedTransitions& data, const Re
 int Train(const Args& args) {
   if (!args.Has("db")) throw UsageError("--db FILE is required");
   const std::string db_path = args.String("db", "");
-  if (!fs::exists(db_path)) throw std::runtime_error("process database '" + db_path + "' does not exist");
+  if (!fs::exists(db_path))
+    throw std::runtime_error("process database '" + db_path + "' does not exist");
   const std::string rec_dir = args.String("recognizer", DefaultRecognizerDir());
   const std::string out = args.String("out", DefaultCorrectorDir());
   const int64_t pso_samples = args.Integer("pso-samples", 3000, 0, 1LL << 30);
@@ -125,9 +126,10 @@ int Train(const Args& args) {
       db.StoreCorrections(batch);
       batch.clear();
       const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-      std::fprintf(stderr, "  PSO %lld/%lld: %.1f ms per sample, %.0f %% reached 0.95, mean f_z gain %.3f\n",
-                   static_cast<long long>(stored), static_cast<long long>(pso_samples), 1e3 * s / ran,
-                   100.0 * terminated / ran, improvement / ran);
+      std::fprintf(
+          stderr, "  PSO %lld/%lld: %.1f ms per sample, %.0f %% reached 0.95, mean f_z gain %.3f\n",
+          static_cast<long long>(stored), static_cast<long long>(pso_samples), 1e3 * s / ran,
+          100.0 * terminated / ran, improvement / ran);
     }
   }
   if (!batch.empty()) db.StoreCorrections(batch);
@@ -154,22 +156,31 @@ int Train(const Args& args) {
       {"code_version", CodeVersion()},
       {"database", fs::absolute(db_path).string()},
       {"recognizer", rec.tag},
-      {"pso", {{"particles", pso.particles}, {"inertia", pso.inertia}, {"c1", pso.cognitive},
-               {"c2", pso.social}, {"max_velocity_rad", pso.max_velocity},
-               {"max_iterations", pso.max_iterations}, {"termination_fitness", *pso.termination_value},
-               {"objective", "0.5 P(balanced) + 0.5 r_s(predicted force)"},
-               {"samples", set.size()}, {"abnormal_candidates", candidates.size()},
-               {"run_now", ran}, {"seconds_now", pso_seconds},
-               {"reached_termination_pct", set.size() ? 100.0 * stored_terminated / set.size() : 0.0},
-               {"mean_objective_gain", set.size() ? stored_gain / set.size() : 0.0}}}};
+      {"pso",
+       {{"particles", pso.particles},
+        {"inertia", pso.inertia},
+        {"c1", pso.cognitive},
+        {"c2", pso.social},
+        {"max_velocity_rad", pso.max_velocity},
+        {"max_iterations", pso.max_iterations},
+        {"termination_fitness", *pso.termination_value},
+        {"objective", "0.5 P(balanced) + 0.5 r_s(predicted force)"},
+        {"samples", set.size()},
+        {"abnormal_candidates", candidates.size()},
+        {"run_now", ran},
+        {"seconds_now", pso_seconds},
+        {"reached_termination_pct", set.size() ? 100.0 * stored_terminated / set.size() : 0.0},
+        {"mean_objective_gain", set.size() ? stored_gain / set.size() : 0.0}}}};
   std::cerr << "corrector: " << set.size() << " PSO samples" << std::endl;
   const auto t1 = Clock::now();
-  CorrectorTrainingResult r = TrainCorrector(set, o, provenance.dump(), [&](int epoch, double train, double val) {
-    if (epoch % 10 == 0 || epoch + 1 == o.optimiser.epochs) {
-      std::fprintf(stderr, "  corrector epoch %d: train L1 %.5f, validation L1 %.5f (%.0f s)\n", epoch + 1,
-                   train, val, std::chrono::duration<double>(Clock::now() - t1).count());
-    }
-  });
+  CorrectorTrainingResult r =
+      TrainCorrector(set, o, provenance.dump(), [&](int epoch, double train, double val) {
+        if (epoch % 10 == 0 || epoch + 1 == o.optimiser.epochs) {
+          std::fprintf(stderr, "  corrector epoch %d: train L1 %.5f, validation L1 %.5f (%.0f s)\n",
+                       epoch + 1, train, val,
+                       std::chrono::duration<double>(Clock::now() - t1).count());
+        }
+      });
   r.model.Save(out + "/corrector.model");
   nlohmann::json meta = nlohmann::json::parse(r.model.metadata());
   meta["train_loss"] = r.report.train_loss;
@@ -189,10 +200,11 @@ int Train(const Args& args) {
 int Evaluate(const Args& args) {
   if (!args.Has("db")) throw UsageError("--db FILE is required");
   const std::string db_path = args.String("db", "");
-  if (!fs::exists(db_path)) throw std::runtime_error("process database '" + db_path + "' does not exist");
+  if (!fs::exists(db_path))
+    throw std::runtime_error("process database '" + db_path + "' does not exist");
   const Recognizer rec = LoadRecognizer(args.String("recognizer", DefaultRecognizerDir()));
-  const auto model = LoadRecognizerModel(args.String("model", DefaultCorrectorDir() + "/corrector.model"),
-                                         Kind::kCorrector);
+  const auto model = LoadRecognizerModel(
+      args.String("model", DefaultCorrectorDir() + "/corrector.model"), Kind::kCorrector);
   const nlohmann::json meta = nlohmann::json::parse(model->metadata());
   const double fraction = meta.at("split").at("test_fraction").get<double>();
   const uint64_t split_seed = meta.at("split").at("seed").get<uint64_t>();
@@ -238,18 +250,21 @@ int Evaluate(const Args& args) {
       {"mae_rad", mae / (4 * dn)},
       {"identity_mae_rad", identity / (4 * dn)},
       {"objective", {{"bdmg", f_x / dn}, {"pso", f_pso / dn}, {"corrector", f_hat / dn}}},
-      {"still_flagged_pct", {{"bdmg", 100.0 * flagged_x / dn}, {"pso", 100.0 * flagged_pso / dn},
-                             {"corrector", 100.0 * flagged_hat / dn}}},
+      {"still_flagged_pct",
+       {{"bdmg", 100.0 * flagged_x / dn},
+        {"pso", 100.0 * flagged_pso / dn},
+        {"corrector", 100.0 * flagged_hat / dn}}},
       {"corrector_forward_us", 1e6 * forward_seconds / dn}};
   if (args.Flag("json")) {
     std::cout << j.dump() << "\n";
   } else {
-    std::printf("corrector on %lld held-out PSO samples: |Z^ - Z| %.4f rad (no correction %.4f); mean "
-                "f_z BDMG %.3f, PSO %.3f, corrector %.3f; still flagged %.1f / %.1f / %.1f %%; forward "
-                "%.1f us\n",
-                static_cast<long long>(n), mae / (4 * dn), identity / (4 * dn), f_x / dn, f_pso / dn,
-                f_hat / dn, 100.0 * flagged_x / dn, 100.0 * flagged_pso / dn, 100.0 * flagged_hat / dn,
-                1e6 * forward_seconds / dn);
+    std::printf(
+        "corrector on %lld held-out PSO samples: |Z^ - Z| %.4f rad (no correction %.4f); mean "
+        "f_z BDMG %.3f, PSO %.3f, corrector %.3f; still flagged %.1f / %.1f / %.1f %%; forward "
+        "%.1f us\n",
+        static_cast<long long>(n), mae / (4 * dn), identity / (4 * dn), f_x / dn, f_pso / dn,
+        f_hat / dn, 100.0 * flagged_x / dn, 100.0 * flagged_pso / dn, 100.0 * flagged_hat / dn,
+        1e6 * forward_seconds / dn);
   }
   return 0;
 }
@@ -261,8 +276,10 @@ int CorrectorCommand(const std::vector<std::string>& argv) {
   const std::string sub = argv[0];
   const std::vector<std::string> rest(argv.begin() + 1, argv.end());
   if (sub == "train") {
-    return Train(Args(rest, {"db", "recognizer", "out", "pso-samples", "epochs", "batch", "lr", "seed",
-                             "split-seed", "test-fraction"}, {}));
+    return Train(Args(rest,
+                      {"db", "recognizer", "out", "pso-samples", "epochs", "batch", "lr", "seed",
+                       "split-seed", "test-fraction"},
+                      {}));
   }
   if (sub == "evaluate") return Evaluate(Args(rest, {"db", "recognizer", "model"}, {"json"}));
   throw UsageError("unknown corrector subcommand '" + sub + "' (train | evaluate)");

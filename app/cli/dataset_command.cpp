@@ -26,7 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<long long> ParseList(const std::string& option, const std::string& text, std::size_t n) {
+std::vector<long long> ParseList(const std::string& option, const std::string& text,
+                                 std::size_t n) {
   std::vector<long long> v;
   std::stringstream s(text);
   std::string item;
@@ -42,7 +43,8 @@ std::vector<long long> ParseList(const std::string& option, const std::string& t
     }
   }
   if (v.size() != n) {
-    throw UsageError("--" + option + " expects " + std::to_string(n) + " numbers, got '" + text + "'");
+    throw UsageError("--" + option + " expects " + std::to_string(n) + " numbers, got '" + text +
+                     "'");
   }
   return v;
 }
@@ -59,15 +61,17 @@ PolicyChoice StagePolicy(const fs::path& runs, int stage) {
     if (fs::exists(p)) {
       return {p.string(), std::string(name) == "final.policy"
                               ? ""
-                              : "stage " + std::to_string(stage) + " not finished: its latest checkpoint export"};
+                              : "stage " + std::to_string(stage) +
+                                    " not finished: its latest checkpoint export"};
     }
   }
   for (int s = 4; s >= 1; --s) {
     for (const char* name : {"final.policy", "policy_latest.policy"}) {
       const fs::path p = runs / ("stage" + std::to_string(s)) / name;
       if (fs::exists(p)) {
-        return {p.string(), "stage " + std::to_string(stage) + " policy does not exist yet: used stage " +
-                                std::to_string(s) + "'s " + name};
+        return {p.string(), "stage " + std::to_string(stage) +
+                                " policy does not exist yet: used stage " + std::to_string(s) +
+                                "'s " + name};
       }
     }
   }
@@ -110,7 +114,8 @@ int Collect(const Args& args) {
   }
   ProcessDatabase db(db_path);
   SqliteDatasetSink sink(db);
-  auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
+  auto gait =
+      std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
   const std::string version = CodeVersion();
   constexpr int kBalancePeriods[5] = {1, 20, 50, 50, 50};  // evaluation, training 1-4 (Table 3)
   nlohmann::json report = nlohmann::json::array();
@@ -118,8 +123,9 @@ int Collect(const Args& args) {
     const PolicyChoice policy = source == 0 ? EvaluationPolicy(runs, args.Optional("eval-policy"))
                                             : StagePolicy(runs, source);
     // the trainer replaces its exports atomically (rename): one read sees one version
-    const PolicyModel model = PolicyModel::Load(
-        policy.path, {kObservationSpecVersion, static_cast<int>(kObservationSize), static_cast<int>(kActionSize)});
+    const PolicyModel model =
+        PolicyModel::Load(policy.path, {kObservationSpecVersion, static_cast<int>(kObservationSize),
+                                        static_cast<int>(kActionSize)});
     ExoEnvironmentConfig env_config;
     env_config.stage = Stage(source == 0 ? 4 : source);  // evaluation: the final stage's world
     ExoEnvironment env(env_config, gait);
@@ -137,15 +143,17 @@ int Collect(const Args& args) {
     settings.compliance_samples = source == 4 ? compliance[0] : source == 0 ? compliance[1] : 0;
     settings.max_steps = max_steps;
     const std::string name = ProcessSourceName(settings.run.source);
-    std::cerr << name << ": " << policy.path << (policy.note.empty() ? "" : " (" + policy.note + ")")
-              << ", " << (settings.run.stochastic ? "stochastic" : "deterministic") << ", periods "
+    std::cerr << name << ": " << policy.path
+              << (policy.note.empty() ? "" : " (" + policy.note + ")") << ", "
+              << (settings.run.stochastic ? "stochastic" : "deterministic") << ", periods "
               << settings.run.balance_period << "/" << settings.run.compliance_period << std::endl;
-    const CollectionStats st = CollectTransitions(env, model, *gait, settings, sink, [&](const CollectionStats& s) {
-      std::cerr << "  " << name << ": balance " << s.balance_samples << "/" << settings.balance_samples
-                << ", compliance " << s.compliance_samples << "/" << settings.compliance_samples << ", "
-                << s.episodes << " episodes, " << s.steps << " steps, " << static_cast<int>(s.seconds)
-                << " s" << std::endl;
-    });
+    const CollectionStats st =
+        CollectTransitions(env, model, *gait, settings, sink, [&](const CollectionStats& s) {
+          std::cerr << "  " << name << ": balance " << s.balance_samples << "/"
+                    << settings.balance_samples << ", compliance " << s.compliance_samples << "/"
+                    << settings.compliance_samples << ", " << s.episodes << " episodes, " << s.steps
+                    << " steps, " << static_cast<int>(s.seconds) << " s" << std::endl;
+        });
     report.push_back({{"source", name},
                       {"run_id", st.run_id},
                       {"policy", policy.path},
@@ -173,16 +181,22 @@ int Summary(const Args& args) {
   nlohmann::json j = nlohmann::json::array();
   ProcessSourceSummary total;
   for (const ProcessSourceSummary& s : rows) {
-    const auto share = [](int64_t a, int64_t b) { return b > 0 ? Number(100.0 * a / b) : nlohmann::json(); };
+    const auto share = [](int64_t a, int64_t b) {
+      return b > 0 ? Number(100.0 * a / b) : nlohmann::json();
+    };
     j.push_back({{"source", ProcessSourceName(s.source)},
                  {"runs", s.runs},
                  {"episodes", s.episodes},
                  {"samples", s.samples},
-                 {"balance", {{"samples", s.balance_samples}, {"imbalance_next", s.imbalance_next},
-                              {"imbalance_pct", share(s.imbalance_next, s.balance_samples)}}},
-                 {"compliance", {{"samples", s.compliance_samples}, {"overload_next", s.overload_next},
-                                 {"overload_pct", share(s.overload_next, s.compliance_samples)},
-                                 {"force_active", s.force_active}}}});
+                 {"balance",
+                  {{"samples", s.balance_samples},
+                   {"imbalance_next", s.imbalance_next},
+                   {"imbalance_pct", share(s.imbalance_next, s.balance_samples)}}},
+                 {"compliance",
+                  {{"samples", s.compliance_samples},
+                   {"overload_next", s.overload_next},
+                   {"overload_pct", share(s.overload_next, s.compliance_samples)},
+                   {"force_active", s.force_active}}}});
     total.samples += s.samples;
     total.balance_samples += s.balance_samples;
     total.imbalance_next += s.imbalance_next;
@@ -191,7 +205,8 @@ int Summary(const Args& args) {
   }
   const auto corrections = db.LoadCorrections();
   if (args.Flag("json")) {
-    std::cout << nlohmann::json({{"sources", j}, {"corrections", corrections.size()}}).dump() << "\n";
+    std::cout << nlohmann::json({{"sources", j}, {"corrections", corrections.size()}}).dump()
+              << "\n";
     return 0;
   }
   std::printf("%-11s %6s %8s %8s | %8s %7s %6s | %8s %7s %6s\n", "source", "runs", "episodes",
@@ -202,16 +217,18 @@ int Summary(const Args& args) {
                 static_cast<long long>(s.episodes), static_cast<long long>(s.samples),
                 static_cast<long long>(s.balance_samples), static_cast<long long>(s.imbalance_next),
                 s.balance_samples ? 100.0 * s.imbalance_next / s.balance_samples : 0.0,
-                static_cast<long long>(s.compliance_samples), static_cast<long long>(s.overload_next),
+                static_cast<long long>(s.compliance_samples),
+                static_cast<long long>(s.overload_next),
                 s.compliance_samples ? 100.0 * s.overload_next / s.compliance_samples : 0.0);
   }
-  std::printf("total: %lld samples; balance set %lld (%.2f %% imbalance at t+1); compliance set %lld "
-              "(%.2f %% above tolerance at t+1); %zu PSO corrections\n",
-              static_cast<long long>(total.samples), static_cast<long long>(total.balance_samples),
-              total.balance_samples ? 100.0 * total.imbalance_next / total.balance_samples : 0.0,
-              static_cast<long long>(total.compliance_samples),
-              total.compliance_samples ? 100.0 * total.overload_next / total.compliance_samples : 0.0,
-              corrections.size());
+  std::printf(
+      "total: %lld samples; balance set %lld (%.2f %% imbalance at t+1); compliance set %lld "
+      "(%.2f %% above tolerance at t+1); %zu PSO corrections\n",
+      static_cast<long long>(total.samples), static_cast<long long>(total.balance_samples),
+      total.balance_samples ? 100.0 * total.imbalance_next / total.balance_samples : 0.0,
+      static_cast<long long>(total.compliance_samples),
+      total.compliance_samples ? 100.0 * total.overload_next / total.compliance_samples : 0.0,
+      corrections.size());
   return 0;
 }
 
@@ -222,8 +239,10 @@ int DatasetCommand(const std::vector<std::string>& argv) {
   const std::string sub = argv[0];
   const std::vector<std::string> rest(argv.begin() + 1, argv.end());
   if (sub == "collect") {
-    return Collect(Args(rest, {"db", "runs", "sources", "balance", "compliance", "seed", "eval-policy",
-                               "max-steps"}, {}));
+    return Collect(
+        Args(rest,
+             {"db", "runs", "sources", "balance", "compliance", "seed", "eval-policy", "max-steps"},
+             {}));
   }
   if (sub == "summary") return Summary(Args(rest, {"db"}, {"json"}));
   throw UsageError("unknown dataset subcommand '" + sub + "' (collect | summary)");

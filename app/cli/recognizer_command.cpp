@@ -36,7 +36,8 @@ std::string ModelPath(const std::string& dir, Kind kind) {
 int Train(const Args& args) {
   if (!args.Has("db")) throw UsageError("--db FILE is required");
   const std::string db_path = args.String("db", "");
-  if (!fs::exists(db_path)) throw std::runtime_error("process database '" + db_path + "' does not exist");
+  if (!fs::exists(db_path))
+    throw std::runtime_error("process database '" + db_path + "' does not exist");
   const std::string out = args.String("out", DefaultRecognizerDir());
   const std::string which = args.String("which", "both");
   if (which != "both" && which != "balance" && which != "compliance") {
@@ -58,10 +59,14 @@ int Train(const Args& args) {
   const LoadedTransitions data = LoadAll(db, kBalanceSet | kComplianceSet);
   nlohmann::json runs = nlohmann::json::array();
   for (const DatasetRunRecord& r : db.Runs()) {
-    runs.push_back({{"id", r.id}, {"source", ProcessSourceName(r.info.source)},
-                    {"policy", r.info.policy_path}, {"policy_crc32", Hex32(r.info.policy_crc32)},
-                    {"stochastic", r.info.stochastic}, {"balance_period", r.info.balance_period},
-                    {"compliance_period", r.info.compliance_period}, {"note", r.info.note},
+    runs.push_back({{"id", r.id},
+                    {"source", ProcessSourceName(r.info.source)},
+                    {"policy", r.info.policy_path},
+                    {"policy_crc32", Hex32(r.info.policy_crc32)},
+                    {"stochastic", r.info.stochastic},
+                    {"balance_period", r.info.balance_period},
+                    {"compliance_period", r.info.compliance_period},
+                    {"note", r.info.note},
                     {"code_version", r.info.code_version}});
   }
   const nlohmann::json provenance = {{"code_version", CodeVersion()},
@@ -71,16 +76,18 @@ int Train(const Args& args) {
   for (Kind kind : {Kind::kBalance, Kind::kCompliance}) {
     const std::string name(SupervisedModel::KindName(kind));
     if (which != "both" && which != name) continue;
-    const RecognizerDataset set = kind == Kind::kBalance ? MakeBalanceDataset(data.samples, data.keys)
-                                                         : MakeComplianceDataset(data.samples, data.keys);
+    const RecognizerDataset set = kind == Kind::kBalance
+                                      ? MakeBalanceDataset(data.samples, data.keys)
+                                      : MakeComplianceDataset(data.samples, data.keys);
     std::cerr << name << ": " << set.size() << " samples" << std::endl;
     const auto t0 = std::chrono::steady_clock::now();
     RecognizerTrainingResult r = TrainRecognizerNetwork(
         set, o, provenance.dump(), [&](int epoch, double train, double validation) {
           if (epoch % 10 == 0 || epoch + 1 == o.optimiser.epochs) {
-            std::fprintf(stderr, "  %s epoch %d: train loss %.5f, validation loss %.5f (%.0f s)\n",
-                         name.c_str(), epoch + 1, train, validation,
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            std::fprintf(
+                stderr, "  %s epoch %d: train loss %.5f, validation loss %.5f (%.0f s)\n",
+                name.c_str(), epoch + 1, train, validation,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
           }
         });
     r.model.Save(ModelPath(out, kind));
@@ -102,7 +109,8 @@ int Train(const Args& args) {
 int Evaluate(const Args& args) {
   if (!args.Has("db")) throw UsageError("--db FILE is required");
   const std::string db_path = args.String("db", "");
-  if (!fs::exists(db_path)) throw std::runtime_error("process database '" + db_path + "' does not exist");
+  if (!fs::exists(db_path))
+    throw std::runtime_error("process database '" + db_path + "' does not exist");
   const std::string dir = args.String("models", DefaultRecognizerDir());
   ProcessDatabase db(db_path);
   const LoadedTransitions data = LoadAll(db, kBalanceSet | kComplianceSet);
@@ -113,12 +121,14 @@ int Evaluate(const Args& args) {
     const nlohmann::json meta = nlohmann::json::parse(model->metadata());
     const double fraction = meta.at("split").at("test_fraction").get<double>();
     const uint64_t seed = meta.at("split").at("seed").get<uint64_t>();
-    const RecognizerDataset set = kind == Kind::kBalance ? MakeBalanceDataset(data.samples, data.keys)
-                                                         : MakeComplianceDataset(data.samples, data.keys);
+    const RecognizerDataset set = kind == Kind::kBalance
+                                      ? MakeBalanceDataset(data.samples, data.keys)
+                                      : MakeComplianceDataset(data.samples, data.keys);
     const EpisodeSplit split = SplitByEpisode(set.episode_keys, fraction, seed);
     const auto t0 = std::chrono::steady_clock::now();
     const BinaryMetrics m = EvaluateRecognizerNetwork(*model, set, split.test);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     j[name] = MetricsJson(m);
     // baselines on the same held-out samples: the majority class, and persistence (the next
     // step's condition equals this step's)
@@ -131,11 +141,13 @@ int Evaluate(const Args& args) {
     }
     const double n = static_cast<double>(split.test.size());
     j[name]["baselines"] = {
-        {"majority_class_accuracy", n > 0 ? Number(std::max<double>(abnormal, n - abnormal) / n) : nlohmann::json()},
+        {"majority_class_accuracy",
+         n > 0 ? Number(std::max<double>(abnormal, n - abnormal) / n) : nlohmann::json()},
         {"persistence", MetricsJson(persistence, false)}};
     j[name]["train_samples"] = split.train.size();
     j[name]["batch_forward_us_per_sample"] =
-        split.test.empty() ? nlohmann::json() : Number(1e6 * seconds / static_cast<double>(split.test.size()));
+        split.test.empty() ? nlohmann::json()
+                           : Number(1e6 * seconds / static_cast<double>(split.test.size()));
   }
   if (args.Flag("json")) {
     std::cout << j.dump() << "\n";
@@ -158,8 +170,10 @@ int RecognizerCommand(const std::vector<std::string>& argv) {
   const std::string sub = argv[0];
   const std::vector<std::string> rest(argv.begin() + 1, argv.end());
   if (sub == "train") {
-    return Train(Args(rest, {"db", "out", "which", "epochs", "batch", "lr", "final-lr", "seed",
-                             "split-seed", "test-fraction"}, {}));
+    return Train(Args(rest,
+                      {"db", "out", "which", "epochs", "batch", "lr", "final-lr", "seed",
+                       "split-seed", "test-fraction"},
+                      {}));
   }
   if (sub == "evaluate") return Evaluate(Args(rest, {"db", "models"}, {"json"}));
   throw UsageError("unknown recognizer subcommand '" + sub + "' (train | evaluate)");

@@ -2,10 +2,9 @@
 // Helpers shared by the dataset / recognizer / corrector subcommands.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/learn/supervised_training.h"
 #include "database/process_database.h"

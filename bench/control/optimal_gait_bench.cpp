@@ -67,8 +67,9 @@ struct Fixture {
     std::mt19937_64 rng(4);
     GaussianPolicy::Options o;  // 512-512 tanh (Table 1)
     GaussianPolicy p(static_cast<int>(kObservationSize), static_cast<int>(kActionSize), o, rng);
-    return std::make_shared<BdmgPolicy>(std::make_shared<const PolicyModel>(
-        kObservationSpecVersion, std::move(p), RunningNormalizer(static_cast<int>(kObservationSize))));
+    return std::make_shared<BdmgPolicy>(
+        std::make_shared<const PolicyModel>(kObservationSpecVersion, std::move(p),
+                                            RunningNormalizer(static_cast<int>(kObservationSize))));
   }
 };
 

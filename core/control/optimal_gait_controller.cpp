@@ -38,8 +38,8 @@ const std::shared_ptr<const SupervisedModel>& Require(
 }  // namespace
 
 std::shared_ptr<const SupervisedModel> LoadRecognizerModel(const std::string& path, Kind kind) {
-  return std::make_shared<const SupervisedModel>(SupervisedModel::Load(
-      path, {kind, kRecognizerSpecVersion, InputsOf(kind), OutputsOf(kind)}));
+  return std::make_shared<const SupervisedModel>(
+      SupervisedModel::Load(path, {kind, kRecognizerSpecVersion, InputsOf(kind), OutputsOf(kind)}));
 }
 
 AbnormalCommandRecognizer::AbnormalCommandRecognizer(
@@ -51,8 +51,8 @@ AbnormalCommandRecognizer::AbnormalCommandRecognizer(
       compliance_ws_(compliance_->MakeWorkspace()),
       balance_threshold_(balance_threshold) {
   if (!(balance_threshold >= 0)) {
-    throw std::invalid_argument("recognizer balance threshold " + std::to_string(balance_threshold) +
-                                " must be >= 0");
+    throw std::invalid_argument("recognizer balance threshold " +
+                                std::to_string(balance_threshold) + " must be >= 0");
   }
 }
 

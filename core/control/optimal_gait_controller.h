@@ -28,11 +28,11 @@ namespace exo {
 
 /// The recognizer's verdict on one command.
 struct RecognizerVerdict {
-  double p_balanced = 1;     ///< predicted P(b = 1 at the next step)
-  double force_next_n = 0;   ///< predicted |F| at the next step, N
-  bool imbalance = false;    ///< p_balanced < threshold
-  bool overload = false;     ///< force_next_n > ComplianceToleranceN(loaded segment)
-  bool finite = true;        ///< both networks gave finite outputs
+  double p_balanced = 1;    ///< predicted P(b = 1 at the next step)
+  double force_next_n = 0;  ///< predicted |F| at the next step, N
+  bool imbalance = false;   ///< p_balanced < threshold
+  bool overload = false;    ///< force_next_n > ComplianceToleranceN(loaded segment)
+  bool finite = true;       ///< both networks gave finite outputs
   bool Abnormal() const { return finite && (imbalance || overload); }
 };
 
@@ -80,7 +80,8 @@ struct OptimalGaitOptions {
 class OptimalGaitController final : public Controller {
  public:
   /// Throws std::invalid_argument on a null part or a model of the wrong kind/shape.
-  OptimalGaitController(std::shared_ptr<BdmgPolicy> policy, std::shared_ptr<const ReferenceGait> gait,
+  OptimalGaitController(std::shared_ptr<BdmgPolicy> policy,
+                        std::shared_ptr<const ReferenceGait> gait,
                         std::shared_ptr<const SupervisedModel> balance,
                         std::shared_ptr<const SupervisedModel> compliance,
                         std::shared_ptr<const SupervisedModel> corrector,

@@ -1,7 +1,6 @@
 #include "core/control/recognizer_input.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -55,8 +55,9 @@ class SupervisedModel {
 
   /// Bundles the parts. Throws std::invalid_argument if the normalizer's size differs from the
   /// network's input size or the output scale's from its output size.
-  SupervisedModel(Kind kind, uint32_t feature_spec_version, Mlp network, RunningNormalizer normalizer,
-                  Eigen::VectorXf output_scale, std::string metadata = "{}");
+  SupervisedModel(Kind kind, uint32_t feature_spec_version, Mlp network,
+                  RunningNormalizer normalizer, Eigen::VectorXf output_scale,
+                  std::string metadata = "{}");
 
   Kind kind() const { return kind_; }
   uint32_t feature_spec_version() const { return feature_spec_version_; }

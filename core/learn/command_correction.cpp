@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "core/learn/seed.h"
 
@@ -15,16 +14,19 @@ using Kind = SupervisedModel::Kind;
 
 }  // namespace
 
-CommandObjective::CommandObjective(const SupervisedModel& balance, const SupervisedModel& compliance)
+CommandObjective::CommandObjective(const SupervisedModel& balance,
+                                   const SupervisedModel& compliance)
     : balance_(balance),
       compliance_(compliance),
       balance_net_(balance.network()),
       compliance_net_(compliance.network()) {
   if (balance.kind() != Kind::kBalance || compliance.kind() != Kind::kCompliance ||
-      balance.InputSize() != kBalanceFeatureCount || compliance.InputSize() != kComplianceFeatureCount ||
-      balance.OutputSize() != 2 || compliance.OutputSize() != 1) {
-    throw std::invalid_argument("CommandObjective: needs a balance network 39 -> 2 and a compliance "
-                                "network 19 -> 1");
+      balance.InputSize() != kBalanceFeatureCount ||
+      compliance.InputSize() != kComplianceFeatureCount || balance.OutputSize() != 2 ||
+      compliance.OutputSize() != 1) {
+    throw std::invalid_argument(
+        "CommandObjective: needs a balance network 39 -> 2 and a compliance "
+        "network 19 -> 1");
   }
 }
 
@@ -77,7 +79,8 @@ CorrectionOutcome OptimizeCommand(CommandObjective& objective, const RecognizerI
   };
   const PsoResult r = ParticleSwarm(options).Maximize(f, lower, upper);
   CorrectionOutcome out;
-  for (std::size_t e = 0; e < kExoJointCount; ++e) out.z[e] = r.best_position[static_cast<Eigen::Index>(e)];
+  for (std::size_t e = 0; e < kExoJointCount; ++e)
+    out.z[e] = r.best_position[static_cast<Eigen::Index>(e)];
   out.best = objective.Score(input, out.z);
   out.original = objective.Score(input, input.command);
   // the BDMG command itself is a point of Ω: never return something the networks score worse
@@ -105,7 +108,8 @@ CorrectorDataset MakeCorrectorDataset(std::span<const ProcessSample> samples,
     const auto i = static_cast<std::size_t>(k);
     CorrectorFeatures(samples[i].input, d.features.col(k).data());
     for (std::size_t e = 0; e < kExoJointCount; ++e) {
-      d.targets(static_cast<Eigen::Index>(e), k) = static_cast<float>(z[i][e] - samples[i].input.command[e]);
+      d.targets(static_cast<Eigen::Index>(e), k) =
+          static_cast<float>(z[i][e] - samples[i].input.command[e]);
     }
     d.episode_keys.push_back(keys[i]);
   }
@@ -120,14 +124,14 @@ CorrectorTrainingResult TrainCorrector(const CorrectorDataset& data,
   std::vector<Eigen::Index> train, validation;
   const uint64_t validation_seed = DeriveSeed({o.split_seed, 17});
   for (Eigen::Index i : split.train) {
-    const bool v = o.validation_fraction > 0 &&
-                   IsTestEpisode(data.episode_keys[static_cast<std::size_t>(i)], o.validation_fraction,
-                                 validation_seed);
+    const bool v =
+        o.validation_fraction > 0 && IsTestEpisode(data.episode_keys[static_cast<std::size_t>(i)],
+                                                   o.validation_fraction, validation_seed);
     (v ? validation : train).push_back(i);
   }
   if (train.empty() || split.test.empty()) {
-    throw std::invalid_argument("TrainCorrector: " + std::to_string(data.size()) + " samples give " +
-                                std::to_string(train.size()) + " training and " +
+    throw std::invalid_argument("TrainCorrector: " + std::to_string(data.size()) +
+                                " samples give " + std::to_string(train.size()) + " training and " +
                                 std::to_string(split.test.size()) + " test samples");
   }
   // a small output gain: the untrained corrector is close to the identity correction (Z = X)
@@ -139,22 +143,22 @@ CorrectorTrainingResult TrainCorrector(const CorrectorDataset& data,
   const Eigen::MatrixXf train_t = SelectColumns(data.targets, train);
   const Eigen::MatrixXf val_x = normalizer.Normalize(SelectColumns(data.features, validation));
   const Eigen::MatrixXf val_t = SelectColumns(data.targets, validation);
-  SupervisedReport report =
-      TrainSupervised(net, train_x, train_t, SupervisedLoss::kMeanAbsolute, o.optimiser,
-                      validation.empty() ? nullptr : &val_x, validation.empty() ? nullptr : &val_t,
-                      progress);
+  SupervisedReport report = TrainSupervised(net, train_x, train_t, SupervisedLoss::kMeanAbsolute,
+                                            o.optimiser, validation.empty() ? nullptr : &val_x,
+                                            validation.empty() ? nullptr : &val_t, progress);
   const Eigen::MatrixXf test_x = normalizer.Normalize(SelectColumns(data.features, split.test));
   const Eigen::MatrixXf test_t = SelectColumns(data.targets, split.test);
   const Eigen::MatrixXf predicted = PredictInChunks(net, test_x);
   const double denom = static_cast<double>(test_t.size());
-  CorrectorTrainingResult r{SupervisedModel(Kind::kCorrector, kRecognizerSpecVersion, std::move(net),
-                                            std::move(normalizer), Eigen::VectorXf::Ones(4)),
-                            std::move(report),
-                            (predicted - test_t).cwiseAbs().sum() / denom,
-                            test_t.cwiseAbs().sum() / denom,
-                            static_cast<int64_t>(train.size()),
-                            static_cast<int64_t>(validation.size()),
-                            static_cast<int64_t>(split.test.size())};
+  CorrectorTrainingResult r{
+      SupervisedModel(Kind::kCorrector, kRecognizerSpecVersion, std::move(net),
+                      std::move(normalizer), Eigen::VectorXf::Ones(4)),
+      std::move(report),
+      (predicted - test_t).cwiseAbs().sum() / denom,
+      test_t.cwiseAbs().sum() / denom,
+      static_cast<int64_t>(train.size()),
+      static_cast<int64_t>(validation.size()),
+      static_cast<int64_t>(split.test.size())};
 
   nlohmann::json meta = nlohmann::json::parse(extra_metadata.empty() ? "{}" : extra_metadata);
   meta["kind"] = "corrector";
@@ -175,8 +179,8 @@ CorrectorTrainingResult TrainCorrector(const CorrectorDataset& data,
                    {"test_fraction", o.test_fraction},
                    {"seed", o.split_seed},
                    {"validation_fraction", o.validation_fraction}};
-  meta["samples"] = {{"train", r.train_samples}, {"validation", r.validation_samples},
-                     {"test", r.test_samples}};
+  meta["samples"] = {
+      {"train", r.train_samples}, {"validation", r.validation_samples}, {"test", r.test_samples}};
   meta["best_epoch"] = r.report.best_epoch;
   meta["train_seconds"] = r.report.seconds;
   meta["test"] = {{"mae_rad", r.test_mae_rad}, {"identity_mae_rad", r.test_identity_mae_rad}};

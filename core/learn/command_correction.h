@@ -43,7 +43,8 @@ class CommandObjective {
              Eigen::Ref<Eigen::VectorXd> objective, Eigen::VectorXd* r_b = nullptr,
              Eigen::VectorXd* r_s = nullptr);
   /// Score of one command.
-  CommandScore Score(const RecognizerInput& input, const std::array<double, kExoJointCount>& command);
+  CommandScore Score(const RecognizerInput& input,
+                     const std::array<double, kExoJointCount>& command);
 
  private:
   const SupervisedModel& balance_;
@@ -89,7 +90,7 @@ inline SupervisedOptions CorrectorOptimiserDefaults() {
 
 /// How to train the corrector.
 struct CorrectorTrainingOptions {
-  std::vector<int> hidden = {256, 512, 128};  ///< Table 7
+  std::vector<int> hidden = {256, 512, 128};                   ///< Table 7
   SupervisedOptions optimiser = CorrectorOptimiserDefaults();  ///< Table 7: 30 epochs, batch 128
   double test_fraction = 0.2;
   uint64_t split_seed = 1;
@@ -101,7 +102,7 @@ struct CorrectorTrainingOptions {
 struct CorrectorTrainingResult {
   SupervisedModel model;
   SupervisedReport report;
-  double test_mae_rad = 0;       ///< mean |Ẑ − Z| over joints and held-out samples, rad
+  double test_mae_rad = 0;           ///< mean |Ẑ − Z| over joints and held-out samples, rad
   double test_identity_mae_rad = 0;  ///< the same for Ẑ = X (no correction), for scale
   int64_t train_samples = 0, validation_samples = 0, test_samples = 0;
 };

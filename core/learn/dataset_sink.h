@@ -14,14 +14,14 @@ namespace exo {
 /// Description of one collection run (one source, one policy file).
 struct DatasetRunInfo {
   ProcessSource source = ProcessSource::kEvaluation;
-  std::string policy_path;      ///< BDMG policy file rolled out
-  uint32_t policy_crc32 = 0;    ///< CRC-32 of that file's bytes (which version was used)
-  bool stochastic = false;      ///< actions sampled from the Gaussian (training) or its mean
-  int balance_period = 0;       ///< steps between balance-set samples (0: none)
-  int compliance_period = 0;    ///< steps between compliance-set samples (0: none)
+  std::string policy_path;    ///< BDMG policy file rolled out
+  uint32_t policy_crc32 = 0;  ///< CRC-32 of that file's bytes (which version was used)
+  bool stochastic = false;    ///< actions sampled from the Gaussian (training) or its mean
+  int balance_period = 0;     ///< steps between balance-set samples (0: none)
+  int compliance_period = 0;  ///< steps between compliance-set samples (0: none)
   uint64_t seed = 0;
-  std::string code_version;     ///< git commit of the collector
-  std::string note;             ///< free text (e.g. "stage 2 policy missing: used stage 1's")
+  std::string code_version;  ///< git commit of the collector
+  std::string note;          ///< free text (e.g. "stage 2 policy missing: used stage 1's")
 };
 
 /// Receives transitions. Offline (not the control thread): may block, allocate and throw.

@@ -17,18 +17,18 @@ CollectionStats CollectTransitions(ExoEnvironment& env, const PolicyModel& polic
   if ((settings.balance_samples > 0 && run.balance_period <= 0) ||
       (settings.compliance_samples > 0 && run.compliance_period <= 0) ||
       settings.balance_samples < 0 || settings.compliance_samples < 0) {
-    throw std::invalid_argument("CollectTransitions: " + std::to_string(settings.balance_samples) +
-                                " balance samples with period " + std::to_string(run.balance_period) +
-                                ", " + std::to_string(settings.compliance_samples) +
-                                " compliance samples with period " +
-                                std::to_string(run.compliance_period) + ": a wanted set needs a period > 0");
+    throw std::invalid_argument(
+        "CollectTransitions: " + std::to_string(settings.balance_samples) +
+        " balance samples with period " + std::to_string(run.balance_period) + ", " +
+        std::to_string(settings.compliance_samples) + " compliance samples with period " +
+        std::to_string(run.compliance_period) + ": a wanted set needs a period > 0");
   }
   if (policy.ObservationSize() != static_cast<int>(env.ObservationSize()) ||
       policy.ActionSize() != static_cast<int>(env.ActionSize())) {
-    throw std::runtime_error("CollectTransitions: policy " + std::to_string(policy.ObservationSize()) +
-                             " -> " + std::to_string(policy.ActionSize()) + " does not fit the environment " +
-                             std::to_string(env.ObservationSize()) + " -> " +
-                             std::to_string(env.ActionSize()));
+    throw std::runtime_error(
+        "CollectTransitions: policy " + std::to_string(policy.ObservationSize()) + " -> " +
+        std::to_string(policy.ActionSize()) + " does not fit the environment " +
+        std::to_string(env.ObservationSize()) + " -> " + std::to_string(env.ActionSize()));
   }
   const auto t0 = std::chrono::steady_clock::now();
   CollectionStats stats;

@@ -24,21 +24,21 @@ namespace exo {
 
 /// What one collection run does.
 struct CollectionSettings {
-  DatasetRunInfo run;          ///< source, periods, stochastic flag, seed, provenance
+  DatasetRunInfo run;              ///< source, periods, stochastic flag, seed, provenance
   int64_t balance_samples = 0;     ///< balance-set samples wanted (needs run.balance_period > 0)
   int64_t compliance_samples = 0;  ///< compliance-set samples wanted (needs compliance_period > 0)
-  int64_t max_steps = 0;       ///< give up after this many environment steps (0: no limit)
-  int flush_every = 2000;      ///< samples per sink Write
+  int64_t max_steps = 0;           ///< give up after this many environment steps (0: no limit)
+  int flush_every = 2000;          ///< samples per sink Write
 };
 
 /// What a collection run produced.
 struct CollectionStats {
   int64_t run_id = 0;
-  int64_t samples = 0;           ///< transitions written (a sample may be in both sets)
+  int64_t samples = 0;  ///< transitions written (a sample may be in both sets)
   int64_t balance_samples = 0;
   int64_t compliance_samples = 0;
-  int64_t imbalance_next = 0;    ///< balance-set samples with g = 0
-  int64_t overload_next = 0;     ///< compliance-set samples with f_{t+1} above tolerance
+  int64_t imbalance_next = 0;  ///< balance-set samples with g = 0
+  int64_t overload_next = 0;   ///< compliance-set samples with f_{t+1} above tolerance
   int64_t episodes = 0;
   int64_t steps = 0;
   int64_t non_finite_steps = 0;  ///< steps discarded because the physics diverged

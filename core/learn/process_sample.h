@@ -12,12 +12,18 @@ namespace exo {
 
 /// Where a transition comes from: a training stage (rolled out stochastically, as in training)
 /// or an evaluation run (deterministic). Stored in the database: never renumber.
-enum class ProcessSource : int { kEvaluation = 0, kTraining1 = 1, kTraining2 = 2, kTraining3 = 3,
-                                 kTraining4 = 4 };
+enum class ProcessSource : int {
+  kEvaluation = 0,
+  kTraining1 = 1,
+  kTraining2 = 2,
+  kTraining3 = 3,
+  kTraining4 = 4
+};
 
 /// "evaluation", "training1", ... "training4".
 inline std::string ProcessSourceName(ProcessSource s) {
-  return s == ProcessSource::kEvaluation ? "evaluation" : "training" + std::to_string(static_cast<int>(s));
+  return s == ProcessSource::kEvaluation ? "evaluation"
+                                         : "training" + std::to_string(static_cast<int>(s));
 }
 
 /// Sample sets a transition belongs to (bit flags): the balance set of Table 3 and the
@@ -29,18 +35,18 @@ enum ProcessSampleSet : uint32_t {
 
 /// One transition s_t, X_t -> labels at t + 1.
 struct ProcessSample {
-  int64_t episode = 0;      ///< episode number within its collection run
-  int32_t step = 0;         ///< control step t within the episode
-  uint32_t sets = 0;        ///< ProcessSampleSet bits
-  double time_s = 0;        ///< simulation time at t, s
-  double phase = 0;         ///< reference phase at t, [0, 1)
-  RecognizerInput input;    ///< M_B, M_S, X, Y at t
-  bool inside = false;      ///< b_t (for analysis; not a network input)
+  int64_t episode = 0;    ///< episode number within its collection run
+  int32_t step = 0;       ///< control step t within the episode
+  uint32_t sets = 0;      ///< ProcessSampleSet bits
+  double time_s = 0;      ///< simulation time at t, s
+  double phase = 0;       ///< reference phase at t, [0, 1)
+  RecognizerInput input;  ///< M_B, M_S, X, Y at t
+  bool inside = false;    ///< b_t (for analysis; not a network input)
   // labels
-  bool balanced_next = false;   ///< g: b at t + 1 (paper's "balance state at the next time step")
-  double force_next_n = 0;      ///< |F| at t + 1, N
+  bool balanced_next = false;  ///< g: b at t + 1 (paper's "balance state at the next time step")
+  double force_next_n = 0;     ///< |F| at t + 1, N
   ForceLeg force_leg_next = ForceLeg::kNone;  ///< loaded segment at t + 1
-  bool fallen_next = false;     ///< the step ended the episode with a fall
+  bool fallen_next = false;                   ///< the step ended the episode with a fall
 
   /// Abnormal balance label: imbalance at the next step.
   bool ImbalanceNext() const { return !balanced_next; }

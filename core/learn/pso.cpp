@@ -39,7 +39,8 @@ PsoResult ParticleSwarm::Minimize(const PsoObjective& objective, const Eigen::Ve
                                   const Eigen::VectorXd& upper, const PsoObserver& observer) const {
   PsoOptions mirrored = options_;
   if (mirrored.termination_value) mirrored.termination_value = -*mirrored.termination_value;
-  const PsoObjective negated = [&objective](const Eigen::MatrixXd& x, Eigen::Ref<Eigen::VectorXd> v) {
+  const PsoObjective negated = [&objective](const Eigen::MatrixXd& x,
+                                            Eigen::Ref<Eigen::VectorXd> v) {
     objective(x, v);
     v = -v;
   };

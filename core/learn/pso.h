@@ -20,11 +20,11 @@ namespace exo {
 /// Hyper-parameters. Defaults are Table 6's.
 struct PsoOptions {
   int particles = 100;
-  double inertia = 0.98;         ///< w
-  double cognitive = 2.0;        ///< c1, individual learning factor
-  double social = 2.0;           ///< c2, social learning factor
-  double max_velocity = 0.1;     ///< |v| limit per dimension, in the search space's units
-  int max_iterations = 200;      ///< velocity/position updates after the initial evaluation
+  double inertia = 0.98;      ///< w
+  double cognitive = 2.0;     ///< c1, individual learning factor
+  double social = 2.0;        ///< c2, social learning factor
+  double max_velocity = 0.1;  ///< |v| limit per dimension, in the search space's units
+  int max_iterations = 200;   ///< velocity/position updates after the initial evaluation
   std::optional<double> termination_value = 0.95;  ///< stop when the best value reaches it
   uint64_t seed = 1;
 
@@ -47,8 +47,8 @@ using PsoObjective =
     std::function<void(const Eigen::MatrixXd& positions, Eigen::Ref<Eigen::VectorXd> values)>;
 /// Called after every evaluation with the iteration (0 = initial swarm), positions and
 /// velocities (tests use it to check bounds and the velocity limit).
-using PsoObserver =
-    std::function<void(int iteration, const Eigen::MatrixXd& positions, const Eigen::MatrixXd& velocities)>;
+using PsoObserver = std::function<void(int iteration, const Eigen::MatrixXd& positions,
+                                       const Eigen::MatrixXd& velocities)>;
 
 /// A particle swarm. Stateless between runs: each Maximize/Minimize starts from options.seed,
 /// so a run is a pure function of (options, objective, bounds). Any thread.

@@ -1,9 +1,8 @@
 #include "core/learn/recognizer_training.h"
 
 #include <cmath>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "core/learn/seed.h"
 
@@ -17,17 +16,25 @@ std::vector<int> PaperHidden(Kind kind) {
 }
 
 nlohmann::json MetricsJson(const BinaryMetrics& m) {
-  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-  return {{"accuracy", number(m.Accuracy())}, {"precision", number(m.Precision())},
-          {"recall", number(m.Recall())},     {"test_samples", m.Total()},
-          {"tp", m.tp}, {"fp", m.fp}, {"tn", m.tn}, {"fn", m.fn}};
+  const auto number = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  };
+  return {{"accuracy", number(m.Accuracy())},
+          {"precision", number(m.Precision())},
+          {"recall", number(m.Recall())},
+          {"test_samples", m.Total()},
+          {"tp", m.tp},
+          {"fp", m.fp},
+          {"tn", m.tn},
+          {"fn", m.fn}};
 }
 
 }  // namespace
 
 RecognizerDataset MakeBalanceDataset(std::span<const ProcessSample> samples,
                                      std::span<const int64_t> keys) {
-  if (samples.size() != keys.size()) throw std::invalid_argument("MakeBalanceDataset: samples and keys differ in length");
+  if (samples.size() != keys.size())
+    throw std::invalid_argument("MakeBalanceDataset: samples and keys differ in length");
   RecognizerDataset d;
   d.kind = Kind::kBalance;
   std::vector<std::size_t> picked;
@@ -51,7 +58,8 @@ RecognizerDataset MakeBalanceDataset(std::span<const ProcessSample> samples,
 
 RecognizerDataset MakeComplianceDataset(std::span<const ProcessSample> samples,
                                         std::span<const int64_t> keys) {
-  if (samples.size() != keys.size()) throw std::invalid_argument("MakeComplianceDataset: samples and keys differ in length");
+  if (samples.size() != keys.size())
+    throw std::invalid_argument("MakeComplianceDataset: samples and keys differ in length");
   RecognizerDataset d;
   d.kind = Kind::kCompliance;
   std::vector<std::size_t> picked;
@@ -68,8 +76,9 @@ RecognizerDataset MakeComplianceDataset(std::span<const ProcessSample> samples,
     d.episode_keys.push_back(keys[picked[static_cast<std::size_t>(k)]]);
     d.abnormal.push_back(s.OverloadNext() ? 1 : 0);
     d.leg_now.push_back(s.input.force_leg);
-    const double f_now = std::sqrt(s.input.force[0] * s.input.force[0] + s.input.force[1] * s.input.force[1] +
-                                   s.input.force[2] * s.input.force[2]);
+    const double f_now =
+        std::sqrt(s.input.force[0] * s.input.force[0] + s.input.force[1] * s.input.force[1] +
+                  s.input.force[2] * s.input.force[2]);
     d.abnormal_now.push_back(f_now > ComplianceToleranceN(s.input.force_leg) ? 1 : 0);
   }
   return d;
@@ -116,9 +125,9 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
   std::vector<Eigen::Index> train, validation;
   const uint64_t validation_seed = DeriveSeed({o.split_seed, 17});
   for (Eigen::Index i : split.train) {
-    const bool v = o.validation_fraction > 0 &&
-                   IsTestEpisode(data.episode_keys[static_cast<std::size_t>(i)], o.validation_fraction,
-                                 validation_seed);
+    const bool v =
+        o.validation_fraction > 0 && IsTestEpisode(data.episode_keys[static_cast<std::size_t>(i)],
+                                                   o.validation_fraction, validation_seed);
     (v ? validation : train).push_back(i);
   }
   if (train.empty() || split.test.empty()) {
@@ -131,7 +140,8 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
   const bool balance = data.kind == Kind::kBalance;
   const int outputs = balance ? 2 : 1;
   const std::vector<int> hidden = o.hidden.empty() ? PaperHidden(data.kind) : o.hidden;
-  Mlp net = MakeSupervisedNetwork(static_cast<int>(data.features.rows()), hidden, outputs, o.init_seed);
+  Mlp net =
+      MakeSupervisedNetwork(static_cast<int>(data.features.rows()), hidden, outputs, o.init_seed);
 
   RunningNormalizer normalizer(static_cast<int>(data.features.rows()));
   const Eigen::MatrixXf train_raw = SelectColumns(data.features, train);
@@ -140,7 +150,8 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
   const Eigen::MatrixXf train_t = SelectColumns(data.targets, train);
   const Eigen::MatrixXf val_x = normalizer.Normalize(SelectColumns(data.features, validation));
   const Eigen::MatrixXf val_t = SelectColumns(data.targets, validation);
-  const SupervisedLoss loss = balance ? SupervisedLoss::kSoftmaxCrossEntropy : SupervisedLoss::kMeanSquared;
+  const SupervisedLoss loss =
+      balance ? SupervisedLoss::kSoftmaxCrossEntropy : SupervisedLoss::kMeanSquared;
   SupervisedReport report = TrainSupervised(net, train_x, train_t, loss, o.optimiser,
                                             validation.empty() ? nullptr : &val_x,
                                             validation.empty() ? nullptr : &val_t, progress);
@@ -184,7 +195,9 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
   }
   model.set_metadata(meta.dump());
 
-  RecognizerTrainingResult r{std::move(model), std::move(report), test,
+  RecognizerTrainingResult r{std::move(model),
+                             std::move(report),
+                             test,
                              static_cast<int64_t>(train.size()),
                              static_cast<int64_t>(validation.size()),
                              static_cast<int64_t>(split.test.size())};

@@ -26,11 +26,11 @@ inline constexpr float kComplianceOutputScaleN = 100.0f;
 /// One network's data: raw features (columns = samples), targets, and per-sample bookkeeping.
 struct RecognizerDataset {
   SupervisedModel::Kind kind = SupervisedModel::Kind::kBalance;
-  Eigen::MatrixXf features;              ///< raw (not normalised), features x N
-  Eigen::MatrixXf targets;               ///< 1 x N: class index (balance) or f / 100 N
-  std::vector<int64_t> episode_keys;     ///< split key of each sample
-  std::vector<uint8_t> abnormal;         ///< label's abnormal class (1) per sample
-  std::vector<ForceLeg> leg_now;         ///< loaded segment at t (compliance threshold)
+  Eigen::MatrixXf features;           ///< raw (not normalised), features x N
+  Eigen::MatrixXf targets;            ///< 1 x N: class index (balance) or f / 100 N
+  std::vector<int64_t> episode_keys;  ///< split key of each sample
+  std::vector<uint8_t> abnormal;      ///< label's abnormal class (1) per sample
+  std::vector<ForceLeg> leg_now;      ///< loaded segment at t (compliance threshold)
   /// the abnormal condition at t itself (b_t = 0; |F_t| above tolerance): the persistence
   /// baseline "the next step is as this one", against which a predictor must be judged
   std::vector<uint8_t> abnormal_now;

@@ -46,7 +46,8 @@ double BatchLoss(const Eigen::MatrixXf& y, const Eigen::MatrixXf& t, SupervisedL
     case SupervisedLoss::kMeanAbsolute: {
       const Eigen::MatrixXf d = y - t;
       total = d.cwiseAbs().sum();
-      if (grad) *grad = inv_n * d.unaryExpr([](float v) { return v > 0 ? 1.0f : v < 0 ? -1.0f : 0.0f; });
+      if (grad)
+        *grad = inv_n * d.unaryExpr([](float v) { return v > 0 ? 1.0f : v < 0 ? -1.0f : 0.0f; });
       break;
     }
   }
@@ -58,17 +59,17 @@ void CheckData(const Mlp& net, const Eigen::MatrixXf& inputs, const Eigen::Matri
   const bool ce = loss == SupervisedLoss::kSoftmaxCrossEntropy;
   if (inputs.rows() != net.InputSize() || inputs.cols() != targets.cols() ||
       targets.rows() != (ce ? 1 : net.OutputSize()) || inputs.cols() == 0) {
-    throw std::invalid_argument(std::string("TrainSupervised: ") + what + " inputs " +
-                                std::to_string(inputs.rows()) + " x " + std::to_string(inputs.cols()) +
-                                ", targets " + std::to_string(targets.rows()) + " x " +
-                                std::to_string(targets.cols()) + " for a network " +
-                                std::to_string(net.InputSize()) + " -> " +
-                                std::to_string(net.OutputSize()));
+    throw std::invalid_argument(
+        std::string("TrainSupervised: ") + what + " inputs " + std::to_string(inputs.rows()) +
+        " x " + std::to_string(inputs.cols()) + ", targets " + std::to_string(targets.rows()) +
+        " x " + std::to_string(targets.cols()) + " for a network " +
+        std::to_string(net.InputSize()) + " -> " + std::to_string(net.OutputSize()));
   }
   if (ce) {
     if (!class_weights.empty() && static_cast<int>(class_weights.size()) != net.OutputSize()) {
       throw std::invalid_argument("TrainSupervised: " + std::to_string(class_weights.size()) +
-                                  " class weights for " + std::to_string(net.OutputSize()) + " classes");
+                                  " class weights for " + std::to_string(net.OutputSize()) +
+                                  " classes");
     }
     for (Eigen::Index i = 0; i < targets.cols(); ++i) {
       const float c = targets(0, i);
@@ -142,9 +143,9 @@ SupervisedReport TrainSupervised(Mlp& network, const Eigen::MatrixXf& inputs,
 
   for (int epoch = 0; epoch < o.epochs; ++epoch) {
     const double progress_share = o.epochs > 1 ? static_cast<double>(epoch) / (o.epochs - 1) : 1.0;
-    const float lr = static_cast<float>(
-        o.final_learning_rate +
-        0.5 * (o.learning_rate - o.final_learning_rate) * (1 + std::cos(M_PI * progress_share)));
+    const float lr =
+        static_cast<float>(o.final_learning_rate + 0.5 * (o.learning_rate - o.final_learning_rate) *
+                                                       (1 + std::cos(M_PI * progress_share)));
     std::shuffle(order.begin(), order.end(), rng);
     double epoch_loss = 0;
     for (Eigen::Index start = 0; start < n; start += o.batch_size) {
@@ -233,7 +234,8 @@ double BinaryMetrics::Recall() const {
 
 Eigen::MatrixXf SelectColumns(const Eigen::MatrixXf& m, const std::vector<Eigen::Index>& indices) {
   Eigen::MatrixXf out(m.rows(), static_cast<Eigen::Index>(indices.size()));
-  for (std::size_t k = 0; k < indices.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = m.col(indices[k]);
+  for (std::size_t k = 0; k < indices.size(); ++k)
+    out.col(static_cast<Eigen::Index>(k)) = m.col(indices[k]);
   return out;
 }
 

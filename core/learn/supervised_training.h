@@ -31,7 +31,7 @@ struct SupervisedOptions {
   /// weight by up to 0.1, larger than the weights themselves); 1e-3 is Adam's published default.
   float learning_rate = 1e-3f;
   float final_learning_rate = 1e-4f;
-  uint64_t seed = 1;                 ///< minibatch order
+  uint64_t seed = 1;  ///< minibatch order
   /// cross-entropy only: weight of each class in the loss (empty: all 1)
   std::vector<float> class_weights;
 };

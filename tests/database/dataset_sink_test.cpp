@@ -2,21 +2,21 @@
 // file (every field, NaN, reopen), runs, corrections, the class-balance summary, and files of
 // other applications refused unchanged.
 
-#include "database/process_database.h"
-
 #include <QTemporaryDir>
 #include <QtTest>
 #include <cmath>
 #include <limits>
 
 #include "database/database.h"
+#include "database/process_database.h"
 
 namespace exo {
 namespace {
 
 // one file per test function (the directory lives as long as the test object)
 std::string Path(const QTemporaryDir& dir, const char* name = nullptr) {
-  const QString file = name ? QString::fromUtf8(name) : QString(QTest::currentTestFunction()) + ".db";
+  const QString file =
+      name ? QString::fromUtf8(name) : QString(QTest::currentTestFunction()) + ".db";
   return dir.filePath(file).toStdString();
 }
 
@@ -32,11 +32,13 @@ ProcessSample MakeSample(int episode, int step) {
   s.input.zmp = {0.001 * x, -0.002 * x};
   s.input.support_centre = {0.003 * x, 0.25};
   s.input.hull_points = step % 6;
-  for (std::size_t j = 0; j < kJointCount; ++j) s.input.q[j] = 0.01 * static_cast<double>(j) + 0.0001 * x;
+  for (std::size_t j = 0; j < kJointCount; ++j)
+    s.input.q[j] = 0.01 * static_cast<double>(j) + 0.0001 * x;
   s.input.force = {10.5 + x, 0, -3.25};
   s.input.force_leg = static_cast<ForceLeg>(step % 5 - 1);
   s.input.force_f_max = step % 5 >= 3 ? 65 : 300;
-  for (std::size_t k = 0; k < 8; ++k) s.input.segment_centre[k] = -0.01 * static_cast<double>(k) - 0.001 * x;
+  for (std::size_t k = 0; k < 8; ++k)
+    s.input.segment_centre[k] = -0.01 * static_cast<double>(k) - 0.001 * x;
   s.input.command = {0.1, -0.2, 0.3 + 0.001 * x, 0.4};
   s.input.nearest = {-0.1, 0.2, 0.5, 0.0625};
   s.inside = step % 3 == 0;

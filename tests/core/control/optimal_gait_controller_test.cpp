@@ -27,7 +27,8 @@ std::shared_ptr<const SupervisedModel> ConstantModel(Kind kind, int inputs, std:
   const int outputs = static_cast<int>(bias.size());
   Mlp net(inputs, {outputs}, {Activation::kLinear});
   Eigen::VectorXf p = Eigen::VectorXf::Zero(net.NumParameters());
-  for (int k = 0; k < outputs; ++k) p[net.layer(0).bias_offset + k] = bias[static_cast<std::size_t>(k)];
+  for (int k = 0; k < outputs; ++k)
+    p[net.layer(0).bias_offset + k] = bias[static_cast<std::size_t>(k)];
   net.SetParameters(p);
   return std::make_shared<const SupervisedModel>(kind, kRecognizerSpecVersion, std::move(net),
                                                  RunningNormalizer(inputs),
@@ -36,8 +37,8 @@ std::shared_ptr<const SupervisedModel> ConstantModel(Kind kind, int inputs, std:
 
 // P(balanced) = sigmoid(l1 - l0)
 std::shared_ptr<const SupervisedModel> Balance(bool balanced) {
-  return ConstantModel(Kind::kBalance, kBalanceFeatureCount, balanced ? std::vector<float>{0, 6}
-                                                                      : std::vector<float>{6, 0});
+  return ConstantModel(Kind::kBalance, kBalanceFeatureCount,
+                       balanced ? std::vector<float>{0, 6} : std::vector<float>{6, 0});
 }
 std::shared_ptr<const SupervisedModel> Compliance(float force_n) {
   return ConstantModel(Kind::kCompliance, kComplianceFeatureCount, {force_n / 100.0f}, 100.0f);
@@ -57,8 +58,9 @@ std::shared_ptr<BdmgPolicy> Policy(bool finite = true) {
     p[p.size() - 61] = std::numeric_limits<float>::quiet_NaN();  // an output bias
     policy.SetParameters(p);
   }
-  return std::make_shared<BdmgPolicy>(std::make_shared<const PolicyModel>(
-      kObservationSpecVersion, std::move(policy), RunningNormalizer(static_cast<int>(kObservationSize))));
+  return std::make_shared<BdmgPolicy>(
+      std::make_shared<const PolicyModel>(kObservationSpecVersion, std::move(policy),
+                                          RunningNormalizer(static_cast<int>(kObservationSize))));
 }
 
 std::shared_ptr<const ReferenceGait> Gait() {
@@ -140,7 +142,8 @@ class OptimalGaitControllerTest : public QObject {
  private slots:
   void normalCommandPassesUnflagged() {
     auto policy = Policy();
-    OptimalGaitController c(policy, Gait(), Balance(true), Compliance(0), Corrector({0.1f, 0, 0, 0}));
+    OptimalGaitController c(policy, Gait(), Balance(true), Compliance(0),
+                            Corrector({0.1f, 0, 0, 0}));
     QCOMPARE(c.Name(), std::string_view("optimal"));
     Tick tick;
     JointTargets t;
@@ -201,7 +204,8 @@ class OptimalGaitControllerTest : public QObject {
     QTest::newRow("thigh 190 N") << static_cast<int>(ForceLeg::kLeftThigh) << 190.f << true;
     QTest::newRow("shank 60 N") << static_cast<int>(ForceLeg::kRightShank) << 60.f << false;
     QTest::newRow("shank 70 N") << static_cast<int>(ForceLeg::kLeftShank) << 70.f << true;
-    QTest::newRow("no force, 500 N predicted") << static_cast<int>(ForceLeg::kNone) << 500.f << false;
+    QTest::newRow("no force, 500 N predicted")
+        << static_cast<int>(ForceLeg::kNone) << 500.f << false;
   }
   void overloadThresholdsPerSegment() {
     QFETCH(int, leg);
@@ -221,7 +225,8 @@ class OptimalGaitControllerTest : public QObject {
 
   void nonFiniteCorrectionLeavesTheBdmgCommand() {
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    OptimalGaitController c(Policy(), Gait(), Balance(false), Compliance(0), Corrector({0, nan, 0, 0}));
+    OptimalGaitController c(Policy(), Gait(), Balance(false), Compliance(0),
+                            Corrector({0, nan, 0, 0}));
     Tick tick;
     JointTargets t;
     uint32_t flags = 0;
@@ -256,16 +261,19 @@ class OptimalGaitControllerTest : public QObject {
 
   void refusesWrongModels() {
     auto ok = Corrector({0, 0, 0, 0});
-    QVERIFY_THROWS_EXCEPTION(std::invalid_argument,
-                             OptimalGaitController(Policy(), Gait(), Compliance(0), Compliance(0), ok));
-    QVERIFY_THROWS_EXCEPTION(std::invalid_argument,
-                             OptimalGaitController(Policy(), Gait(), Balance(true), Compliance(0), nullptr));
+    QVERIFY_THROWS_EXCEPTION(
+        std::invalid_argument,
+        OptimalGaitController(Policy(), Gait(), Compliance(0), Compliance(0), ok));
+    QVERIFY_THROWS_EXCEPTION(
+        std::invalid_argument,
+        OptimalGaitController(Policy(), Gait(), Balance(true), Compliance(0), nullptr));
     // a balance network of the wrong width
     auto narrow = ConstantModel(Kind::kBalance, 12, {0, 1});
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument,
                              OptimalGaitController(Policy(), Gait(), narrow, Compliance(0), ok));
-    QVERIFY_THROWS_EXCEPTION(std::invalid_argument,
-                             OptimalGaitController(nullptr, Gait(), Balance(true), Compliance(0), ok));
+    QVERIFY_THROWS_EXCEPTION(
+        std::invalid_argument,
+        OptimalGaitController(nullptr, Gait(), Balance(true), Compliance(0), ok));
   }
 
   void computeDoesNotAllocate_data() {
@@ -309,7 +317,8 @@ class OptimalGaitControllerTest : public QObject {
     FillRecognizerInput(tick.state, x, *Gait(), &in);
     // heading frame: the pelvis faces +y, so world +y is forward (x), world -x is left (y)
     QVERIFY(std::abs(in.zmp[0] - 0.1) < 1e-12 && std::abs(in.zmp[1]) < 1e-12);
-    QVERIFY(std::abs(in.support_centre[0] - 0.05) < 1e-12 && std::abs(in.support_centre[1]) < 1e-12);
+    QVERIFY(std::abs(in.support_centre[0] - 0.05) < 1e-12 &&
+            std::abs(in.support_centre[1]) < 1e-12);
     QCOMPARE(in.hull_points, 4);
     QCOMPARE(in.q, tick.state.q);
     QCOMPARE(in.force_leg, ForceLeg::kLeftShank);
@@ -332,10 +341,14 @@ class OptimalGaitControllerTest : public QObject {
     ComplianceFeatures(in, s.data());
     CorrectorFeatures(in, k.data());
     for (int e = 0; e < 4; ++e) {
-      QCOMPARE(b[static_cast<std::size_t>(kBalanceCommandOffset + e)], static_cast<float>(x[static_cast<std::size_t>(e)]));
-      QCOMPARE(s[static_cast<std::size_t>(kComplianceCommandOffset + e)], static_cast<float>(x[static_cast<std::size_t>(e)]));
-      QCOMPARE(k[static_cast<std::size_t>(50 + e)], static_cast<float>(x[static_cast<std::size_t>(e)]));
-      QCOMPARE(k[static_cast<std::size_t>(54 + e)], static_cast<float>(in.nearest[static_cast<std::size_t>(e)]));
+      QCOMPARE(b[static_cast<std::size_t>(kBalanceCommandOffset + e)],
+               static_cast<float>(x[static_cast<std::size_t>(e)]));
+      QCOMPARE(s[static_cast<std::size_t>(kComplianceCommandOffset + e)],
+               static_cast<float>(x[static_cast<std::size_t>(e)]));
+      QCOMPARE(k[static_cast<std::size_t>(50 + e)],
+               static_cast<float>(x[static_cast<std::size_t>(e)]));
+      QCOMPARE(k[static_cast<std::size_t>(54 + e)],
+               static_cast<float>(in.nearest[static_cast<std::size_t>(e)]));
     }
     QCOMPARE(s[3 + 3], 1.0f);  // one-hot: left shank
     QCOMPARE(s[3 + 0] + s[3 + 1] + s[3 + 2], 0.0f);
@@ -355,7 +368,8 @@ class OptimalGaitControllerTest : public QObject {
     SessionRunner runner(config, backend, wearer, c, Gait(), {&log}, nullptr);
     const SessionOutcome outcome = runner.Run();
     QString all;
-    for (const SessionEvent& e : log.events) all += QString::fromStdString(std::string(e.Message())) + "; ";
+    for (const SessionEvent& e : log.events)
+      all += QString::fromStdString(std::string(e.Message())) + "; ";
     QVERIFY2(outcome == SessionOutcome::kCompleted, qPrintable(all));
     int abnormal = 0, corrected = 0;
     for (const SessionEvent& e : log.events) {

@@ -84,7 +84,8 @@ class PsoTest : public QObject {
     // and far better than the random initial swarm
     PsoOptions initial = o;
     initial.max_iterations = 0;
-    QVERIFY(r.best_value < 0.01 * ParticleSwarm(initial).Minimize(Sphere(centre), lo, hi).best_value);
+    QVERIFY(r.best_value <
+            0.01 * ParticleSwarm(initial).Minimize(Sphere(centre), lo, hi).best_value);
   }
 
   void optimumOnTheBoundWhenOutside() {
@@ -114,7 +115,8 @@ class PsoTest : public QObject {
   }
 
   void deterministicPerSeed() {
-    Eigen::VectorXd lo = Eigen::VectorXd::Constant(3, -1), hi = Eigen::VectorXd::Constant(3, 1), c(3);
+    Eigen::VectorXd lo = Eigen::VectorXd::Constant(3, -1), hi = Eigen::VectorXd::Constant(3, 1),
+                    c(3);
     c << 0.3, -0.2, 0.1;
     PsoOptions o = NoTermination(5);
     o.max_iterations = 20;
@@ -221,8 +223,9 @@ class PsoTest : public QObject {
     Eigen::VectorXd lo = Eigen::VectorXd::Ones(2), hi = Eigen::VectorXd::Zero(2);
     const ParticleSwarm swarm{PsoOptions{}};
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, swarm.Maximize(Rastrigin, lo, hi));
-    QVERIFY_THROWS_EXCEPTION(std::invalid_argument,
-                             swarm.Maximize(Rastrigin, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(3)));
+    QVERIFY_THROWS_EXCEPTION(
+        std::invalid_argument,
+        swarm.Maximize(Rastrigin, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(3)));
   }
 };
 

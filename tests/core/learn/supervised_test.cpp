@@ -3,14 +3,13 @@
 // both sides and is stable as the data set grows, confusion counts, and the recognizer's
 // training on synthetic transitions (labels, thresholds, the model file round trip).
 
-#include "core/learn/supervised_training.h"
-
 #include <QtTest>
 #include <cmath>
 #include <random>
 #include <set>
 
 #include "core/learn/recognizer_training.h"
+#include "core/learn/supervised_training.h"
 
 namespace exo {
 namespace {
@@ -116,7 +115,8 @@ class SupervisedTest : public QObject {
     QCOMPARE(static_cast<int>(r.validation_loss.size()), 12);
     const auto best = std::min_element(r.validation_loss.begin(), r.validation_loss.end());
     QCOMPARE(r.best_epoch, static_cast<int>(best - r.validation_loss.begin()));
-    QVERIFY(std::abs(SupervisedLossOn(net, vx, vt, SupervisedLoss::kSoftmaxCrossEntropy) - *best) < 1e-6);
+    QVERIFY(std::abs(SupervisedLossOn(net, vx, vt, SupervisedLoss::kSoftmaxCrossEntropy) - *best) <
+            1e-6);
   }
 
   void rejectsBadClassIndex() {

@@ -12,11 +12,13 @@
 #include "database/protocol_repository.h"
 #include "ui/common/background_task.h"
 #include "ui/main_window.h"
+#include "ui/patients/patients_screen.h"
 #include "ui/protocols/protocols_screen.h"
 #include "ui/review/session_review_screen.h"
 #include "ui/session/live_session_screen.h"
 #include "ui/session/new_session_screen.h"
 #include "ui/trial/trial_report_screen.h"
+#include "ui/trial/trial_runs.h"
 #include "ui/ui_context.h"
 
 namespace exo::gui {
@@ -81,21 +83,39 @@ void startScreenshotTour(ui::MainWindow& window, ui::UiContext& context, const Q
 
   // the chain, step by step; each waits for what the screen needs
   auto settings = [=] {
-    w->showScreen(S::kSettings);
+    // the patient register last, with the history of the sessions just run
+    w->patients()->refresh();
+    w->showScreen(S::kPatients);
     after(300, [=] {
-      grab("settings");
-      finish();
+      grab("patients");
+      w->showScreen(S::kSettings);
+      after(300, [=] {
+        grab("settings");
+        finish();
+      });
     });
   };
   auto trial = [=] {
-    w->trialReport()->refresh();
-    w->trialReport()->setChecked(w->review()->sessionId(), true);
+    // a small batch of trials, so that the report compares controllers
+    ui::TrialPlan plan;
+    plan.base = demoRequest(*c, 1);
+    plan.base.plan.params.duration_s.reset();
+    plan.base.plan.params.gait_cycles = 2;
+    plan.base.plan.notes = "demo batch (scripted)";
+    if (auto p = ProtocolRepository(c->db).FindByName("Test 2")) plan.base.plan.protocol_id = p->id;
+    for (const std::string& name : c->launcher.controllerNames()) {
+      if (name == "position" || name == "admittance") plan.controllers.push_back(name);
+    }
+    plan.trials = 2;
     w->showScreen(S::kTrialReport);
-    w->trialReport()->compare();
-    when(idle, 60000, [=] {
-      after(300, [=] {
-        grab("trial_report");
-        settings();
+    w->trialReport()->runBatch(plan);
+    when(idle, 180000, [=] {
+      w->trialReport()->compare();
+      when(idle, 60000, [=] {
+        after(300, [=] {
+          grab("trial_report");
+          settings();
+        });
       });
     });
   };
@@ -110,6 +130,9 @@ void startScreenshotTour(ui::MainWindow& window, ui::UiContext& context, const Q
     });
   };
   auto live = [=] {
+    auto stored = std::make_shared<qint64>(0);
+    QObject::connect(w->live(), &ui::LiveSessionScreen::sessionStored, w,
+                     [stored](const ui::SessionResult& r) { *stored = r.session_id; });
     try {
       w->startSession(demoRequest(*c, 20));
     } catch (const std::exception& e) {
@@ -118,20 +141,28 @@ void startScreenshotTour(ui::MainWindow& window, ui::UiContext& context, const Q
       settings();
       return;
     }
-    // the frame and the charts fill within a couple of seconds (earlier if the wearer falls)
-    when([w] { return !w->live()->isRunning() || w->live()->viewStats().elapsed_s > 2.5; }, 10000, [=] {
+    // a few frames and some walking in the charts (the demo wearer falls after about a second)
+    when([w] {
+      const auto snap = w->live()->currentSnapshot();
+      return !w->live()->isRunning() ||
+             (w->live()->viewStats().frames_shown >= 5 && snap && snap->sample.time_s >= 0.7);
+    }, 15000, [=] {
       grab("live_session");
       w->live()->stop();
-      auto stored = std::make_shared<qint64>(0);
-      QObject::connect(w->live(), &ui::LiveSessionScreen::sessionStored, w,
-                       [stored](const ui::SessionResult& r) { *stored = r.session_id; });
-      when([w] { return !w->live()->hasSession(); }, 30000, [=] { review(*stored); });
+      when([w, stored] { return *stored > 0 && !w->live()->hasSession(); }, 30000, [=] {
+        // the live screen after the end: what happened and that the recording is saved
+        w->showScreen(S::kLive);
+        after(300, [=] {
+          grab("live_session_ended");
+          review(*stored);
+        });
+      });
     });
   };
   after(400, [=] {
     w->showScreen(S::kPatients);
     after(300, [=] {
-      grab("patients");
+      if (auto p = ProtocolRepository(c->db).FindByName("Test 2")) w->protocols()->selectProtocol(p->id);
       w->showScreen(S::kProtocols);
       after(300, [=] {
         grab("protocols");
@@ -188,12 +219,12 @@ void startLiveMeasurement(ui::MainWindow& window, ui::UiContext& context, double
           "{\"startup_ms\": %lld, \"seconds\": %.2f, \"control_hz\": %.0f, \"ticks\": %llu, "
           "\"overruns\": %llu, \"frames_shown\": %llu, \"frames_rendered\": %llu, "
           "\"mean_fps\": %.2f, \"min_fps_1s\": %.2f, \"mean_fps_1s\": %.2f, \"render_ms\": %.2f, "
-          "\"ui_update_ms\": %.2f}\n",
+          "\"ui_update_ms\": %.2f, \"control_thread_fifo\": %s}\n",
           static_cast<long long>(startup_ms), v.elapsed_s, 1.0 / (control_dt_s > 0 ? control_dt_s : 0.02),
           static_cast<unsigned long long>(v.ticks), static_cast<unsigned long long>(v.overruns),
           static_cast<unsigned long long>(v.frames_shown), static_cast<unsigned long long>(v.frames_rendered),
           mean_fps, *fps_n ? *fps_min : 0.0, *fps_n ? *fps_sum / *fps_n : 0.0, v.mean_render_ms,
-          v.ui_update_ms);
+          v.ui_update_ms, v.realtime_scheduling ? "true" : "false");
       std::fflush(stdout);
       when([w] { return !w->live()->hasSession(); }, 30000, [] { QApplication::exit(0); });
     });

@@ -1,5 +1,8 @@
 #include "app/gui/simulation_launcher.h"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <atomic>
 #include <mutex>
 #include <stdexcept>
@@ -20,14 +23,25 @@ namespace exo::gui {
 namespace {
 
 // Passes every call to the simulation and keeps a copy of the support polygon of the latest
-// tick for the live view (a fixed-size value copied under a short lock: no allocation).
+// tick for the live view (a fixed-size value copied under a short lock: no allocation). In a
+// realtime session it asks, on the control thread's first tick, for realtime scheduling
+// (SCHED_FIFO): the loop then keeps its deadlines while the renderer, the UI and other programs
+// share the cores. Without the privilege the loop runs at normal priority.
 class SupportTap final : public Backend {
  public:
-  explicit SupportTap(Backend& inner) : inner_(inner) {}
+  SupportTap(Backend& inner, bool realtime) : inner_(inner), want_realtime_(realtime) {}
+  bool RealtimeScheduling() const { return realtime_.load(std::memory_order_relaxed); }
   std::string_view Name() const override { return inner_.Name(); }
   double ControlPeriod() const override { return inner_.ControlPeriod(); }
   bool SimulatesTime() const override { return inner_.SimulatesTime(); }
   BackendStatus Read(RobotState* state) noexcept override {
+    if (want_realtime_) {
+      want_realtime_ = false;
+      sched_param param{};
+      param.sched_priority = kControlPriority;
+      realtime_.store(pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0,
+                      std::memory_order_relaxed);
+    }
     const BackendStatus s = inner_.Read(state);
     std::lock_guard lock(mutex_);
     polygon_ = state->support;
@@ -45,7 +59,11 @@ class SupportTap final : public Backend {
   }
 
  private:
+  // below the kernel's own realtime threads (50), above everything at normal priority
+  static constexpr int kControlPriority = 20;
   Backend& inner_;
+  bool want_realtime_;  // control thread only
+  std::atomic<bool> realtime_{false};
   mutable std::mutex mutex_;
   ConvexPolygon polygon_;
 };
@@ -88,7 +106,7 @@ class SimulatedSession final : public ui::LiveSession {
     config.safety.force_threshold_n = p.safety_threshold_n;
     config.Validate();
     backend_ = std::make_unique<SimBackend>(std::move(simulation), config.start_phase);
-    tap_ = std::make_unique<SupportTap>(*backend_);
+    tap_ = std::make_unique<SupportTap>(*backend_, request.realtime);
     cycle_s_ = gait->CycleDuration();
     planned_s_ = config.duration_s > 0 ? config.duration_s : config.gait_cycles * cycle_s_;
     const double rate = 1.0 / backend_->ControlPeriod();
@@ -121,6 +139,7 @@ class SimulatedSession final : public ui::LiveSession {
   void post(SessionCommand command) override { runner_->Post(command); }
   const mjModel* model() const override { return backend_->Model(); }
   void copyQpos(double* out) const override { backend_->CopyQpos(out); }
+  bool realtimeScheduling() const override { return tap_->RealtimeScheduling(); }
   bool loopEnded() const override { return runner_->Snapshot().outcome != SessionOutcome::kRunning; }
 
   ui::SessionResult finish() override {
@@ -174,7 +193,7 @@ class SimulatedSession final : public ui::LiveSession {
 }  // namespace
 
 SimulationLauncher::SimulationLauncher(std::string db_file, std::shared_ptr<const ReferenceGait> gait)
-    : db_file_(std::move(db_file)), gait_(std::move(gait)) {}
+    : db_file_(std::move(db_file)), gait_(std::move(gait)), view_model_(LoadModel(DefaultModelPath())) {}
 
 std::vector<std::string> SimulationLauncher::controllerNames() const { return app::ControllerNames(); }
 

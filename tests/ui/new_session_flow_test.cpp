@@ -5,6 +5,7 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QRadioButton>
+#include <QScrollArea>
 #include <QTableView>
 #include <QtTest>
 
@@ -38,6 +39,11 @@ void retype(QWidget* w, const QString& text) {
   QTest::keyClicks(w, text);
 }
 
+// a radio button reacts to clicks on its indicator and text, not on the empty rest of its row
+void clickLabel(QRadioButton* button) {
+  QTest::mouseClick(button, Qt::LeftButton, {}, QPoint(8, button->height() / 2));
+}
+
 }  // namespace
 
 class NewSessionFlowTest : public QObject {
@@ -58,7 +64,7 @@ class NewSessionFlowTest : public QObject {
     patient->setCurrentIndex(patient->findData(QVariant::fromValue<qint64>(demo.id)));
     auto* controller = child<QComboBox>(screen, "sessionController");
     controller->setCurrentIndex(controller->findData(QStringLiteral("position")));
-    QTest::mouseClick(child<QRadioButton>(screen, "lengthByDuration"), Qt::LeftButton);
+    clickLabel(child<QRadioButton>(screen, "lengthByDuration"));
     retype(child<QDoubleSpinBox>(screen, "sessionDuration"), QStringLiteral("0.6"));
     retype(child<QDoubleSpinBox>(screen, "sessionSupport"), QStringLiteral("30"));
     QSignalSpy stored(window.live(), &ui::LiveSessionScreen::sessionStored);
@@ -106,6 +112,7 @@ class NewSessionFlowTest : public QObject {
     test::UiFixture f(/*seed=*/true);
     ui::MainWindow window(*f.context);
     window.show();
+    window.showScreen(ui::MainWindow::Screen::kNewSession);
     ui::NewSessionScreen& screen = *window.newSession();
     retype(child<QDoubleSpinBox>(screen, "sessionFMin"), QStringLiteral("70"));  // above f_max knee 65
     QTest::mouseClick(child<QPushButton>(screen, "startSession"), Qt::LeftButton);
@@ -118,7 +125,11 @@ class NewSessionFlowTest : public QObject {
     QVERIFY(child<QLabel>(screen, "message_body_weight_support_pct")->isVisible());
     // hardware mode in a build without the CAN backend: a clear message next to the mode
     retype(child<QDoubleSpinBox>(screen, "sessionSupport"), QStringLiteral("30"));
-    QTest::mouseClick(child<QRadioButton>(screen, "modeHardware"), Qt::LeftButton);
+    // the form scrolled to the field typed last: bring the mode back into view, then click it
+    screen.findChild<QScrollArea*>()->ensureWidgetVisible(child<QRadioButton>(screen, "modeHardware"));
+    clickLabel(child<QRadioButton>(screen, "modeHardware"));
+    QVERIFY(child<QRadioButton>(screen, "modeHardware")->isChecked());
+    QVERIFY(!child<QLabel>(screen, "hardwareNote")->text().isEmpty());
     QVERIFY(child<QLabel>(screen, "hardwareNote")->isVisible());
     QTest::mouseClick(child<QPushButton>(screen, "startSession"), Qt::LeftButton);
     QVERIFY(!window.live()->hasSession());

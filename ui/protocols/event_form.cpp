@@ -112,6 +112,7 @@ EventForm::EventForm(QWidget* parent)
   durationRow_ = hbox({duration_, untilReleased_});
 
   auto* form = new QFormLayout(this);
+  form_ = form;
   form->addRow(general_);
   form->addRow(tr("Kind"), messages_.wrap(QStringLiteral("kind"), kind_));
   form->addRow(tr("Trigger"), messages_.wrap(QStringLiteral("trigger_kind"), trigger_));
@@ -179,13 +180,13 @@ void EventForm::updateVisibility() {
   const bool time = t == QStringLiteral("time");
   const bool phase = t == QStringLiteral("phase");
   const bool joint = t == QStringLiteral("joint_angle");
-  timeRow_->parentWidget()->setVisible(time);
-  cycleRow_->parentWidget()->setVisible(phase);
-  jointRow_->parentWidget()->setVisible(joint);
+  form_->setRowVisible(timeRow_->parentWidget(), time);
+  form_->setRowVisible(cycleRow_->parentWidget(), phase);
+  form_->setRowVisible(jointRow_->parentWidget(), joint);
   valueMax_->setEnabled(randomTime_->isChecked());
   magnitudeMax_->setEnabled(randomMagnitude_->isChecked());
   const bool push = kind_->currentData().toString() == QStringLiteral("push");
-  durationRow_->parentWidget()->setVisible(push);
+  form_->setRowVisible(durationRow_->parentWidget(), push);
   duration_->setEnabled(!untilReleased_->isChecked());
   if (time) {
     valueLabel_->setText(tr("Time"));

@@ -11,6 +11,7 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QSpinBox;
 class QStackedWidget;
@@ -42,6 +43,7 @@ class EventForm : public QWidget {
   AngleUnit unit_ = AngleUnit::kDegrees;
   bool loading_ = false;
   FieldMessages messages_;
+  QFormLayout* form_ = nullptr;
   QLabel* general_;
   QComboBox* kind_;
   QComboBox* trigger_;

@@ -111,6 +111,9 @@ QVariant ProtocolEventModel::data(const QModelIndex& index, int role) const {
 }
 
 QVariant ProtocolEventModel::headerData(int section, Qt::Orientation orientation, int role) const {
+  if (orientation == Qt::Horizontal && role == Qt::ToolTipRole && section == kDirection) {
+    return tr("World frame: x forward (walking direction), y to the left, z up");
+  }
   if (orientation != Qt::Horizontal || role != Qt::DisplayRole) return {};
   switch (section) {
     case kNumber: return tr("#");
@@ -118,7 +121,7 @@ QVariant ProtocolEventModel::headerData(int section, Qt::Orientation orientation
     case kSegment: return tr("Segment");
     case kKind: return tr("Kind");
     case kMagnitude: return tr("Magnitude");
-    case kDirection: return tr("Direction (x fwd, y left, z up)");
+    case kDirection: return tr("Direction");
     case kDuration: return tr("Duration");
     default: return {};
   }

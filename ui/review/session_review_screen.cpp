@@ -146,6 +146,8 @@ SessionReviewScreen::SessionReviewScreen(UiContext& context, QWidget* parent)
   notes_->setObjectName(QStringLiteral("reviewNotes"));
   saveNotes_->setObjectName(QStringLiteral("saveNotes"));
 
+  plotGrid_->setColumnStretch(0, 1);
+  plotGrid_->setColumnStretch(1, 1);
   auto* plotScroll = new QScrollArea;
   plotScroll->setWidget(plots_);
   plotScroll->setWidgetResizable(true);
@@ -309,7 +311,7 @@ void SessionReviewScreen::show(const Loaded& d) {
       ref.points.emplace_back(s.time_s, displayAngle(ClinicalFlexion(joint, s.q_ref[j]), unit));
       cmd.points.emplace_back(s.time_s, displayAngle(ClinicalFlexion(joint, s.command[j]), unit));
     }
-    plotGrid_->addWidget(makeSeriesChart(jointTitles[j], angleSuffix(unit), {ref, cmd, q}, marks),
+    plotGrid_->addWidget(makeSeriesChart(jointTitles[j], angleSuffix(unit), {cmd, ref, q}, marks),
                          static_cast<int>(j / 2), static_cast<int>(j % 2));
   }
   ChartCurve force{tr("|F|"), QColor(0x6a, 0x1b, 0x9a), {}, Qt::SolidLine};

@@ -72,6 +72,8 @@ class LiveSession {
   virtual const mjModel* model() const = 0;
   /// Copies model()->nq generalized positions of the last tick under a short lock.
   virtual void copyQpos(double* out) const = 0;
+  /// True when the control thread runs with realtime scheduling (known after its first tick).
+  virtual bool realtimeScheduling() const { return false; }
   /// True once the control loop has returned (finish() then does not wait for it).
   virtual bool loopEnded() const = 0;
   /// Waits for the loop, flushes the recording, stores the metrics and the status. Never
@@ -84,6 +86,9 @@ class LiveSession {
 class SessionLauncher {
  public:
   virtual ~SessionLauncher() = default;
+  /// The model the live view draws, loaded once and immutable while the launcher lives, so the
+  /// renderer is ready before a session starts; null: the view uses each session's model.
+  virtual const mjModel* viewModel() const { return nullptr; }
   /// Controller names, as stored in SessionParams::controller.
   virtual std::vector<std::string> controllerNames() const = 0;
   /// "" when sessions can run on the exoskeleton; else why not, as a clinician reads it.

@@ -22,7 +22,7 @@ namespace exo::ui {
 namespace {
 
 constexpr int kTimerMs = 33;             // ~30 Hz pull (DESIGN.md: 25-30 Hz)
-constexpr std::size_t kRecent = 512;     // > 6 s at 50 Hz
+constexpr std::size_t kRecent = 1024;    // the runner's ring: > 6 s at 100 Hz
 constexpr double kFlagHoldS = 0.5;       // a lamp stays lit this long after its flag
 const QSize kFrameSize(640, 480);
 
@@ -124,6 +124,14 @@ LiveSessionScreen::LiveSessionScreen(UiContext& context, QWidget* parent)
   });
   timer_->setInterval(kTimerMs);
   timer_->setTimerType(Qt::PreciseTimer);
+  if (const mjModel* m = context_.launcher.viewModel()) {
+    // set up OpenGL now, in the background, so that a session's first frame comes at once
+    render_ = std::make_unique<RenderThread>(m, RenderThread::QposSource{}, kFrameSize, 30);
+    connect(render_.get(), &RenderThread::failed, this,
+            [this](const QString& message) { frame_->setCaption(message); }, Qt::QueuedConnection);
+    shared_render_ = true;
+    render_->start();
+  }
 
   pause_->setEnabled(false);
   stop_->setEnabled(false);
@@ -137,7 +145,7 @@ LiveSessionScreen::LiveSessionScreen(UiContext& context, QWidget* parent)
 }
 
 LiveSessionScreen::~LiveSessionScreen() {
-  // the render thread reads the session's model: stop it first
+  // the render thread reads the session's pose: stop it first
   render_.reset();
   if (session_ && !loop_ended_) {
     session_->post(SessionCommand::kStop);
@@ -154,7 +162,7 @@ void LiveSessionScreen::setLamp(QLabel* l, bool on, const QColor& colour) {
 }
 
 void LiveSessionScreen::attach(std::unique_ptr<LiveSession> session, const SessionRequest& request) {
-  render_.reset();
+  detachView();
   session_ = std::move(session);
   request_ = request;
   loop_ended_ = false;
@@ -185,18 +193,31 @@ void LiveSessionScreen::attach(std::unique_ptr<LiveSession> session, const Sessi
                                ? tr(", body-weight support %1 %").arg(p.body_weight_support_pct, 0, 'f', 0)
                                : QString()));
   started_.start();
+  LiveSession* s = session_.get();
+  auto source = [s](double* q) { s->copyQpos(q); };
   if (const mjModel* m = session_->model()) {
-    LiveSession* s = session_.get();
-    render_ = std::make_unique<RenderThread>(m, [s](double* q) { s->copyQpos(q); }, kFrameSize, 30);
-    connect(render_.get(), &RenderThread::failed, this,
-            [this](const QString& message) { frame_->setCaption(message); }, Qt::QueuedConnection);
+    if (!(render_ && shared_render_ && render_->nq() == m->nq)) {
+      // no renderer ready for this model: one for this session (the first frame takes longer)
+      render_ = std::make_unique<RenderThread>(m, RenderThread::QposSource{}, kFrameSize, 30);
+      connect(render_.get(), &RenderThread::failed, this,
+              [this](const QString& message) { frame_->setCaption(message); }, Qt::QueuedConnection);
+      shared_render_ = false;
+      render_->start();
+    }
+    frames_rendered_base_ = render_->framesRendered();
+    render_->setSource(source);
     frame_->setCaption(QString());
-    render_->start();
   } else {
     frame_->setCaption(tr("No model to draw for this session."));
   }
   timer_->start();
   onTick();
+}
+
+void LiveSessionScreen::detachView() {
+  if (!render_) return;
+  render_->setSource({});  // from here on the session's pose is not read any more
+  if (!shared_render_) render_.reset();
 }
 
 bool LiveSessionScreen::isRunning() const { return session_ && !loop_ended_; }
@@ -225,7 +246,7 @@ std::optional<SessionResult> LiveSessionScreen::endAndWait(SessionCommand comman
   }
   session_->post(command);
   timer_->stop();
-  render_.reset();
+  detachView();
   loop_ended_ = true;
   auto session = session_;  // session_ stays set until onStored()
   SessionResult r = session->finish();
@@ -245,7 +266,7 @@ LiveSessionScreen::ViewStats LiveSessionScreen::viewStats() const {
   ViewStats s;
   s.frames_shown = frames_shown_;
   if (render_) {
-    s.frames_rendered = render_->framesRendered();
+    s.frames_rendered = render_->framesRendered() - frames_rendered_base_;
     s.mean_render_ms = render_->meanRenderMs();
   }
   if (frame_times_ms_.size() >= 2) {
@@ -254,6 +275,7 @@ LiveSessionScreen::ViewStats LiveSessionScreen::viewStats() const {
   }
   s.ui_update_ms = ui_updates_ ? ui_update_ms_sum_ / static_cast<double>(ui_updates_) : 0;
   s.ticks = last_snapshot_.ticks;
+  s.realtime_scheduling = session_ && session_->realtimeScheduling();
   s.overruns = last_snapshot_.overruns;
   s.elapsed_s = started_.isValid() ? started_.elapsed() / 1000.0 : 0;
   return s;
@@ -344,9 +366,10 @@ void LiveSessionScreen::updateIndicators(const SessionSnapshot& snap, std::size_
   setLamp(safety_, s.time_s - latest_safety <= kFlagHoldS, QColor(0xb0, 0x00, 0x20));
   pause_->setText(snap.paused ? tr("Resume (F8)") : tr("Pause (F8)"));
   const ViewStats v = viewStats();
-  loopInfo_->setText(tr("control loop: %1 ticks, %2 overruns · live view %3 frames/s")
+  loopInfo_->setText(tr("control loop: %1 ticks, %2 overruns%3 · live view %4 frames/s")
                          .arg(snap.ticks)
                          .arg(snap.overruns)
+                         .arg(v.realtime_scheduling ? tr(" (realtime priority)") : QString())
                          .arg(v.fps, 0, 'f', 1));
 }
 
@@ -389,11 +412,10 @@ void LiveSessionScreen::showOutcome(const SessionSnapshot& snap) {
 
 void LiveSessionScreen::onLoopEnded() {
   loop_ended_ = true;
-  timer_->stop();
+  // the view keeps drawing the final pose (e.g. after a fall) until the session is stored
   const SessionSnapshot snap = session_->snapshot();
   last_snapshot_ = snap;
-  const ViewStats stats = viewStats();  // before the render thread goes
-  render_.reset();
+  const ViewStats stats = viewStats();
   pause_->setEnabled(false);
   stop_->setEnabled(false);
   showOutcome(snap);
@@ -419,6 +441,12 @@ void LiveSessionScreen::onLoopEnded() {
 }
 
 void LiveSessionScreen::onStored(const SessionResult& result) {
+  timer_->stop();
+  if (render_) {
+    QImage last;
+    if (render_->takeFrame(&last)) frame_->setFrame(std::move(last));
+  }
+  detachView();
   session_.reset();
   stored_id_ = result.session_id;
   QString text = banner_->text();

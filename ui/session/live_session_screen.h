@@ -39,6 +39,7 @@ class LiveSessionScreen : public QWidget {
     double ui_update_ms = 0;   ///< mean time of one timer update (charts, indicators)
     uint64_t ticks = 0, overruns = 0;
     double elapsed_s = 0;      ///< wall time since the session started
+    bool realtime_scheduling = false;  ///< the control thread runs with SCHED_FIFO
   };
 
   explicit LiveSessionScreen(UiContext& context, QWidget* parent = nullptr);
@@ -78,6 +79,7 @@ class LiveSessionScreen : public QWidget {
   void onTick();
   void onLoopEnded();
   void onStored(const SessionResult& result);
+  void detachView();
   void showOutcome(const SessionSnapshot& snap);
   void updateIndicators(const SessionSnapshot& snap, std::size_t n);
   void setLamp(QLabel* lamp, bool on, const QColor& colour);
@@ -86,6 +88,8 @@ class LiveSessionScreen : public QWidget {
   std::shared_ptr<LiveSession> session_;
   SessionRequest request_;
   std::unique_ptr<RenderThread> render_;
+  bool shared_render_ = false;       // render_ outlives sessions (launcher's view model)
+  uint64_t frames_rendered_base_ = 0;  // render_->framesRendered() when the session began
   std::vector<Sample> recent_;
   QTimer* timer_;
   bool loop_ended_ = false;

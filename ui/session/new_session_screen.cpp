@@ -169,9 +169,10 @@ NewSessionScreen::NewSessionScreen(UiContext& context, QWidget* parent)
   howForm->addRow(tr("Body-weight support"),
                   messages_.wrap(QStringLiteral("body_weight_support_pct"), support_));
   howForm->addRow(QString(), note(tr("Simulation: a harness lifts this share of the weight at the "
-                                     "pelvis (at most 50 %). Without support the simulated wearer "
-                                     "under open-loop position control falls within about a second; "
-                                     "30 % keeps the demo standing longer.")));
+                                     "pelvis (at most 50 %). Note: until a trained BDMG is installed, "
+                                     "the simulated wearer follows the reference open-loop and falls "
+                                     "after about a second of walking, with or without support; the "
+                                     "session then ends as “fallen” and is kept.")));
   howForm->addRow(tr("Ground friction"), messages_.wrap(QStringLiteral("friction"), friction_));
   howForm->addRow(tr("f_max hip"), messages_.wrap(QStringLiteral("f_max_hip_n"), fMaxHip_));
   howForm->addRow(tr("f_max knee"), messages_.wrap(QStringLiteral("f_max_knee_n"), fMaxKnee_));

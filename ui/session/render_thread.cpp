@@ -13,6 +13,7 @@ RenderThread::RenderThread(const mjModel* model, QposSource copy_qpos, QSize siz
                            QObject* parent)
     : QThread(parent),
       model_(model),
+      nq_(model->nq),
       copy_qpos_(std::move(copy_qpos)),
       size_(size),
       rate_hz_(rate_hz > 0 ? rate_hz : 30) {}
@@ -20,6 +21,11 @@ RenderThread::RenderThread(const mjModel* model, QposSource copy_qpos, QSize siz
 RenderThread::~RenderThread() {
   requestStop();
   wait();
+}
+
+void RenderThread::setSource(QposSource copy_qpos) {
+  QMutexLocker lock(&source_mutex_);
+  copy_qpos_ = std::move(copy_qpos);
 }
 
 bool RenderThread::takeFrame(QImage* out) {
@@ -48,6 +54,7 @@ void RenderThread::run() {
     options.shadows = false;
     options.reflections = false;
     options.multisamples = 0;
+    options.skybox = false;  // a full-screen textured draw: fill cost for nothing clinical
     options.track_body = "pelvis";
     options.distance_m = 3.2;
     options.elevation_deg = -12;
@@ -58,7 +65,16 @@ void RenderThread::run() {
     auto next = Clock::now();
     while (!stop_.load(std::memory_order_acquire)) {
       const auto t0 = Clock::now();
-      copy_qpos_(qpos.data());
+      {
+        QMutexLocker lock(&source_mutex_);
+        if (!copy_qpos_) {
+          lock.unlock();
+          std::this_thread::sleep_for(period);
+          next = Clock::now();
+          continue;
+        }
+        copy_qpos_(qpos.data());
+      }
       const std::vector<uint8_t>& rgb = renderer.RenderFromQpos(qpos.data());
       QImage image(rgb.data(), size_.width(), size_.height(), size_.width() * 3, QImage::Format_RGB888);
       QImage copy = image.copy();  // the renderer reuses its buffer for the next frame

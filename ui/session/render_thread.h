@@ -15,19 +15,27 @@
 namespace exo::ui {
 
 /// Owns an OffscreenRenderer, created and used only inside run(). About `rate_hz` times a
-/// second it copies the pose through `copy_qpos`, renders it (camera following the pelvis,
-/// shadows, reflections and multisampling off: DESIGN.md, software GL) and keeps the image as
-/// the latest frame. The UI takes the latest frame on its own timer (takeFrame), so a slow UI
-/// skips frames instead of queueing them.
+/// second it copies the pose through the current source, renders it (camera following the
+/// pelvis, shadows, reflections, skybox and multisampling off: DESIGN.md, software GL) and keeps
+/// the image as the latest frame. The UI takes the latest frame on its own timer (takeFrame),
+/// so a slow UI skips frames instead of queueing them. Without a source it idles: the live
+/// screen starts it once with the launcher's model, so the first frame of a session needs no
+/// OpenGL set-up, and points it at each session in turn.
 class RenderThread : public QThread {
   Q_OBJECT
  public:
   using QposSource = std::function<void(double*)>;
 
-  /// `model` and `copy_qpos` must stay valid until the thread has finished (the destructor
-  /// stops and waits). `size` is the image size in pixels.
+  /// `model` must stay valid until the renderer has copied it (the first moments of run()) —
+  /// in practice until the thread has finished. `copy_qpos` (may be empty: idle) must stay valid
+  /// until it is replaced by setSource() or the thread has finished. `size` is the image size.
   RenderThread(const mjModel* model, QposSource copy_qpos, QSize size, double rate_hz = 30,
                QObject* parent = nullptr);
+  /// Replaces the pose source (empty: idle). When it returns, the old source is no longer
+  /// called. Any thread.
+  void setSource(QposSource copy_qpos);
+  /// Generalized positions the model has (what a source must fill).
+  int nq() const { return nq_; }
   /// Stops and waits.
   ~RenderThread() override;
 
@@ -51,6 +59,8 @@ class RenderThread : public QThread {
 
  private:
   const mjModel* model_;
+  const int nq_;
+  QMutex source_mutex_;  // guards copy_qpos_ and its calls
   QposSource copy_qpos_;
   QSize size_;
   double rate_hz_;

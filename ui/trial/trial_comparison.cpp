@@ -104,7 +104,7 @@ ComparisonTable tableFromReport(const report::TrialComparison& c, AngleUnit unit
   }
   const QString joints[] = {tr("right hip"), tr("left hip"), tr("right knee"), tr("left knee")};
   for (std::size_t j = 0; j < kExoJointCount; ++j) {
-    row(tr("Tracking error (mean |q − q̂|)"), joints[j], angleSuffix(unit),
+    row(tr("Tracking error (mean |q − q_ref|)"), joints[j], angleSuffix(unit),
         [j](const report::ControllerSummary& s) { return s.tracking_error_rad[j]; }, ad, as);
   }
   for (std::size_t j = 0; j < kExoJointCount; ++j) {

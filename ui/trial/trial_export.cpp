@@ -83,7 +83,7 @@ ComparisonTable tableFromStoredMetrics(const std::vector<SessionSummary>& sessio
   }
   const QString jointNames[] = {tr("right hip"), tr("left hip"), tr("right knee"), tr("left knee")};
   for (std::size_t j = 0; j < kExoJointCount; ++j) {
-    add(tr("Tracking error (mean |q − q̂|)"), jointNames[j], angleSuffix(unit),
+    add(tr("Tracking error (mean |q − q_ref|)"), jointNames[j], angleSuffix(unit),
         "tracking_error_" + std::string(kExoJointKeys[j]), angleDecimals, angleScale);
   }
   for (std::size_t j = 0; j < kExoJointCount; ++j) {

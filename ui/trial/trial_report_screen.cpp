@@ -52,9 +52,12 @@ TrialReportScreen::TrialReportScreen(UiContext& context, QWidget* parent)
   sessionView_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   sessionView_->verticalHeader()->hide();
   sessionView_->horizontalHeader()->setStretchLastSection(true);
+  sessionView_->setColumnHidden(SessionHistoryModel::kMode, true);
   table_->setObjectName(QStringLiteral("trialComparison"));
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->hide();
+  table_->verticalHeader()->setDefaultSectionSize(22);
+  table_->setWordWrap(false);
   status_->setObjectName(QStringLiteral("trialStatus"));
   status_->setWordWrap(true);
   notes_->setWordWrap(true);
@@ -83,38 +86,48 @@ TrialReportScreen::TrialReportScreen(UiContext& context, QWidget* parent)
   batchForm->addRow(tr("Controllers"), batchControllers_);
   batchForm->addRow(tr("Trials per controller"), batchTrials_);
   batchForm->addRow(tr("Length"), batchCycles_);
-  batchForm->addRow(new QLabel(tr("Body-weight support 30 %, the patient chosen in New session; "
-                                  "the trials are stored like any session.")));
+  auto* batchNote = new QLabel(tr("Body-weight support 30 %, the first patient of the register; "
+                                  "the trials are stored like any session."));
+  batchNote->setWordWrap(true);
+  batchForm->addRow(batchNote);
   batchForm->addRow(runTrials_);
 
-  auto* left = new QWidget;
-  auto* leftLayout = new QVBoxLayout(left);
-  leftLayout->addWidget(new QLabel(tr("Tick the sessions to compare:")));
-  leftLayout->addWidget(sessionView_, 1);
+  // top: the sessions to tick and the batch of trials; below: the comparison, full width
+  auto* sessionsBox = new QWidget;
+  auto* sessionsLayout = new QVBoxLayout(sessionsBox);
+  sessionsLayout->setContentsMargins(0, 0, 0, 0);
+  sessionsLayout->addWidget(new QLabel(tr("Tick the sessions to compare:")));
+  sessionsLayout->addWidget(sessionView_, 1);
   auto* selectRow = new QHBoxLayout;
   auto* all = new QPushButton(tr("Tick all"));
   auto* none = new QPushButton(tr("Tick none"));
   selectRow->addWidget(all);
   selectRow->addWidget(none);
   selectRow->addStretch(1);
-  leftLayout->addLayout(selectRow);
-  leftLayout->addWidget(batch);
+  sessionsLayout->addLayout(selectRow);
+  batch->setMaximumWidth(460);
+  auto* top = new QWidget;
+  auto* topLayout = new QHBoxLayout(top);
+  topLayout->setContentsMargins(0, 0, 0, 0);
+  topLayout->addWidget(sessionsBox, 1);
+  topLayout->addWidget(batch);
 
-  auto* right = new QWidget;
-  auto* rightLayout = new QVBoxLayout(right);
+  auto* bottom = new QWidget;
+  auto* bottomLayout = new QVBoxLayout(bottom);
+  bottomLayout->setContentsMargins(0, 0, 0, 0);
   auto* buttons = new QHBoxLayout;
   buttons->addWidget(compare_);
   buttons->addStretch(1);
   buttons->addWidget(exportPdf_);
   buttons->addWidget(exportCsv_);
-  rightLayout->addLayout(buttons);
-  rightLayout->addWidget(table_, 1);
-  rightLayout->addWidget(notes_);
-  rightLayout->addWidget(status_);
+  bottomLayout->addLayout(buttons);
+  bottomLayout->addWidget(table_, 1);
+  bottomLayout->addWidget(notes_);
+  bottomLayout->addWidget(status_);
 
-  auto* split = new QSplitter;
-  split->addWidget(left);
-  split->addWidget(right);
+  auto* split = new QSplitter(Qt::Vertical);
+  split->addWidget(top);
+  split->addWidget(bottom);
   split->setStretchFactor(0, 2);
   split->setStretchFactor(1, 3);
   auto* layout = new QVBoxLayout(this);
@@ -217,7 +230,14 @@ void TrialReportScreen::showTable() {
   table_->setRowCount(static_cast<int>(t.rows.size()));
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const int row = static_cast<int>(r);
-    table_->setItem(row, 0, new QTableWidgetItem(t.rows[r].section));
+    const bool first = r == 0 || t.rows[r - 1].section != t.rows[r].section;
+    auto* section = new QTableWidgetItem(first ? t.rows[r].section : QString());
+    if (first) {
+      QFont bold = section->font();
+      bold.setBold(true);
+      section->setFont(bold);
+    }
+    table_->setItem(row, 0, section);
     table_->setItem(row, 1, new QTableWidgetItem(t.rows[r].measure));
     table_->setItem(row, 2, new QTableWidgetItem(t.rows[r].unit));
     for (std::size_t c = 0; c < t.rows[r].cells.size(); ++c) {
@@ -227,6 +247,7 @@ void TrialReportScreen::showTable() {
     }
   }
   table_->resizeColumnsToContents();
+  table_->horizontalHeader()->setStretchLastSection(true);
   notes_->setText(t.notes.join(QLatin1Char('\n')));
 }
 
@@ -307,6 +328,10 @@ void TrialReportScreen::onRunTrials() {
   }
   plan.base.who = context_.who.toStdString();
   plan.base.plan.notes = tr("batch of trials").toStdString();
+  runBatch(plan);
+}
+
+void TrialReportScreen::runBatch(const TrialPlan& plan) {
   runTrials_->setEnabled(false);
   auto result = std::make_shared<TrialRunsResult>();
   SessionLauncher& launcher = context_.launcher;

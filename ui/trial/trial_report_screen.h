@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "ui/trial/trial_comparison.h"
+#include "ui/trial/trial_runs.h"
 #include "ui/ui_context.h"
 
 class QComboBox;
@@ -38,6 +39,8 @@ class TrialReportScreen : public QWidget {
   void exportCsv(const QString& path);
   /// The last comparison shown (null before the first).
   std::shared_ptr<const TrialReport> report() const { return report_; }
+  /// Runs a batch of simulated trials in the background; the stored sessions are ticked.
+  void runBatch(const TrialPlan& plan);
   /// The last status line ("PDF written to …", or what failed).
   QString statusText() const;
 

@@ -16,7 +16,7 @@
 
 #include "app/gui/demo_data.h"
 #include "app/gui/gui_automation.h"
-#include "app/gui/simulation_launcher.h"
+#include "app/gui/session_launcher.h"
 #include "core/gait/reference_gait.h"
 #include "core/sim/mujoco_handles.h"
 #include "database/database.h"
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
                  db->interrupted_at_open().size());
   }
 
-  exo::gui::SimulationLauncher launcher(db->file_name(), gait);
+  exo::gui::GuiSessionLauncher launcher(db->file_name(), gait);
   exo::ui::UiContext context{*db, launcher, settings, nullptr, who};
   exo::ui::MainWindow window(context);
   window.show();

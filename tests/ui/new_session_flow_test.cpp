@@ -3,6 +3,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QRadioButton>
 #include <QScrollArea>
@@ -69,6 +70,7 @@ class NewSessionFlowTest : public QObject {
     retype(child<QDoubleSpinBox>(screen, "sessionSupport"), QStringLiteral("30"));
     QSignalSpy stored(window.live(), &ui::LiveSessionScreen::sessionStored);
     QTest::mouseClick(child<QPushButton>(screen, "startSession"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(!screen.isStarting(), 30000);  // started in the background
     QVERIFY2(window.live()->hasSession(),
              qPrintable(child<QLabel>(screen, "newSessionMessage")->text()));
     QCOMPARE(window.currentScreen(), ui::MainWindow::Screen::kLive);
@@ -108,6 +110,32 @@ class NewSessionFlowTest : public QObject {
     QVERIFY(m->index(0, ui::SessionHistoryModel::kTracking).data().toString() != QStringLiteral("–"));
   }
 
+  void exoskeletonThatDoesNotAnswerIsReportedAndNothingRuns() {
+    // virtualcan with no drives on the bus: the boot times out with the master's reason
+    test::UiFixture f(/*seed=*/true);
+    ui::MainWindow window(*f.context);
+    window.show();
+    window.showScreen(ui::MainWindow::Screen::kNewSession);
+    ui::NewSessionScreen& screen = *window.newSession();
+    screen.findChild<QScrollArea*>()->ensureWidgetVisible(child<QRadioButton>(screen, "modeHardware"));
+    clickLabel(child<QRadioButton>(screen, "modeHardware"));
+    auto* plugin = child<QComboBox>(screen, "canPlugin");
+    plugin->setCurrentText(QStringLiteral("virtualcan"));
+    retype(child<QLineEdit>(screen, "canInterface"), QStringLiteral("tcp://localhost:35701/can0"));
+    QTest::mouseClick(child<QPushButton>(screen, "startSession"), Qt::LeftButton);
+    QVERIFY(screen.isStarting());
+    QTRY_VERIFY_WITH_TIMEOUT(!screen.isStarting(), 60000);
+    QVERIFY(!window.live()->hasSession());
+    const QString message = child<QLabel>(screen, "newSessionMessage")->text();
+    qInfo("%s", qPrintable(message));
+    QVERIFY(message.contains(QStringLiteral("Starting the session")));
+    // the planned session is kept as aborted with the reason, not left planned or running
+    const auto sessions = SessionRepository(*f.db).ListAll();
+    QCOMPARE(sessions.size(), std::size_t{1});
+    QCOMPARE(sessions.front().status, SessionStatus::kAborted);
+    QCOMPARE(sessions.front().params.mode, SessionMode::kHardware);
+  }
+
   void invalidParametersAreShownAndNothingStarts() {
     test::UiFixture f(/*seed=*/true);
     ui::MainWindow window(*f.context);
@@ -123,17 +151,17 @@ class NewSessionFlowTest : public QObject {
     QTest::mouseClick(child<QPushButton>(screen, "startSession"), Qt::LeftButton);
     QVERIFY(!window.live()->hasSession());
     QVERIFY(child<QLabel>(screen, "message_body_weight_support_pct")->isVisible());
-    // hardware mode in a build without the CAN backend: a clear message next to the mode
+    // hardware mode with an empty CAN interface: refused next to the mode, nothing planned
     retype(child<QDoubleSpinBox>(screen, "sessionSupport"), QStringLiteral("30"));
     // the form scrolled to the field typed last: bring the mode back into view, then click it
     screen.findChild<QScrollArea*>()->ensureWidgetVisible(child<QRadioButton>(screen, "modeHardware"));
     clickLabel(child<QRadioButton>(screen, "modeHardware"));
     QVERIFY(child<QRadioButton>(screen, "modeHardware")->isChecked());
-    QVERIFY(!child<QLabel>(screen, "hardwareNote")->text().isEmpty());
-    QVERIFY(child<QLabel>(screen, "hardwareNote")->isVisible());
+    retype(child<QLineEdit>(screen, "canInterface"), QString());
     QTest::mouseClick(child<QPushButton>(screen, "startSession"), Qt::LeftButton);
+    QVERIFY(!screen.isStarting());
     QVERIFY(!window.live()->hasSession());
-    QVERIFY(child<QLabel>(screen, "message_mode")->text().contains(QStringLiteral("not available")));
+    QVERIFY(!child<QLabel>(screen, "message_mode")->text().isEmpty());
     QVERIFY(SessionRepository(*f.db).ListAll().empty());
   }
 };

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "app/gui/demo_data.h"
-#include "app/gui/simulation_launcher.h"
+#include "app/gui/session_launcher.h"
 #include "core/gait/reference_gait.h"
 #include "core/sim/mujoco_handles.h"
 #include "database/database.h"
@@ -22,7 +22,7 @@ struct UiFixture {
   QTemporaryDir dir{QDir(qEnvironmentVariable("EXO_TEST_TMP", QDir::tempPath())).filePath(QStringLiteral("ui-XXXXXX"))};
   std::unique_ptr<Database> db;
   std::shared_ptr<const ReferenceGait> gait;
-  std::unique_ptr<gui::SimulationLauncher> launcher;
+  std::unique_ptr<gui::GuiSessionLauncher> launcher;
   std::unique_ptr<ui::UiSettings> settings;
   std::unique_ptr<ui::UiContext> context;
 
@@ -32,7 +32,7 @@ struct UiFixture {
     db = std::make_unique<Database>(dir.filePath(QStringLiteral("exo.db")).toStdString());
     if (seed) gui::seedDemoData(*db, std::string(EXO_RESOURCE_DIR) + "/protocols", "test");
     gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
-    launcher = std::make_unique<gui::SimulationLauncher>(db->file_name(), gait);
+    launcher = std::make_unique<gui::GuiSessionLauncher>(db->file_name(), gait);
     settings = std::make_unique<ui::UiSettings>(dir.filePath(QStringLiteral("settings.ini")));
     context = std::make_unique<ui::UiContext>(ui::UiContext{*db, *launcher, *settings, nullptr,
                                                             QStringLiteral("tester")});

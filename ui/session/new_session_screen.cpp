@@ -1,6 +1,5 @@
 #include "ui/session/new_session_screen.h"
 
-#include <QApplication>
 #include <QButtonGroup>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -20,6 +19,7 @@
 #include "database/patient_repository.h"
 #include "database/protocol_repository.h"
 #include "database/validation.h"
+#include "ui/common/background_task.h"
 #include "ui/common/user_message.h"
 #include "ui/settings/ui_settings.h"
 
@@ -253,6 +253,7 @@ void NewSessionScreen::selectProtocol(int64_t id) {
 
 void NewSessionScreen::setSessionRunning(bool running) {
   running_ = running;
+  if (starting_) return;
   start_->setEnabled(!running);
   start_->setText(running ? tr("A session is running (see Live session)") : tr("Start session"));
 }
@@ -322,23 +323,48 @@ std::optional<SessionRequest> NewSessionScreen::validate() {
 }
 
 bool NewSessionScreen::start() {
-  if (running_) {
+  if (running_ || starting_) {
     setGeneralMessage(tr("A session is already running. Stop it on the Live session screen first."));
     return false;
   }
   std::optional<SessionRequest> request = validate();
   if (!request) return false;
-  std::unique_ptr<LiveSession> session;
-  QApplication::setOverrideCursor(Qt::WaitCursor);
-  try {
-    session = context_.launcher.start(*request);
-  } catch (const std::exception& e) {
-    QApplication::restoreOverrideCursor();
-    setGeneralMessage(clinicianMessage(tr("Starting the session"), e));
-    return false;
+  // planning, loading the controller and (on the exoskeleton) connecting to the drives take
+  // from a fraction of a second to several seconds: off the UI thread
+  starting_ = true;
+  start_->setEnabled(false);
+  start_->setText(request->plan.params.mode == SessionMode::kHardware
+                      ? tr("Connecting to the exoskeleton…")
+                      : tr("Starting the session…"));
+  auto session = std::make_shared<std::unique_ptr<LiveSession>>();
+  SessionLauncher& launcher = context_.launcher;
+  const SessionRequest r = *request;
+  auto work = [&launcher, r, session](TaskControl& control) {
+    control.setProgress(-1);
+    *session = launcher.start(r);
+  };
+  auto done = [this, r, session](const TaskOutcome& outcome) {
+    starting_ = false;
+    setSessionRunning(running_);
+    if (!outcome.ok || !*session) {
+      setGeneralMessage(outcome.ok ? tr("The session did not start.") : outcome.error);
+      return;
+    }
+    if (sink_) sink_(std::move(*session), r);
+  };
+  if (context_.tasks) {
+    context_.tasks->run(tr("Starting the session"), work, done, /*cancellable=*/false);
+  } else {
+    TaskOutcome outcome;
+    TaskControl control;
+    try {
+      work(control);
+    } catch (const std::exception& e) {
+      outcome.ok = false;
+      outcome.error = clinicianMessage(tr("Starting the session"), e);
+    }
+    done(outcome);
   }
-  QApplication::restoreOverrideCursor();
-  if (sink_) sink_(std::move(session), *request);
   return true;
 }
 

@@ -43,8 +43,12 @@ class NewSessionScreen : public QWidget {
   void setSessionRunning(bool running);
   /// The request as typed, or nullopt with the first problem shown next to its field.
   std::optional<SessionRequest> validate();
-  /// Validates, starts the session and hands it to the sink. True when it started.
+  /// Validates and starts the session in the background; the sink receives it when it runs
+  /// (the reason is shown above the form when it does not start). False when the fields are
+  /// refused or a session runs already.
   bool start();
+  /// True while a session is being started.
+  bool isStarting() const { return starting_; }
   const FieldMessages& messages() const { return messages_; }
 
  signals:
@@ -59,6 +63,7 @@ class NewSessionScreen : public QWidget {
   StartedSink sink_;
   FieldMessages messages_;
   bool running_ = false;
+  bool starting_ = false;
   QLabel* general_;
   QComboBox* patient_;
   QComboBox* protocol_;

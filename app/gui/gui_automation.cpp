@@ -178,7 +178,8 @@ void startScreenshotTour(ui::MainWindow& window, ui::UiContext& context, const Q
 }
 
 void startLiveMeasurement(ui::MainWindow& window, ui::UiContext& context, double seconds,
-                          double control_dt_s, qint64 startup_ms) {
+                          double control_dt_s, qint64 startup_ms, const QString& can_plugin,
+                          const QString& can_interface) {
   ui::MainWindow* w = &window;
   ui::UiContext* c = &context;
   after(200, [=] {
@@ -187,6 +188,11 @@ void startLiveMeasurement(ui::MainWindow& window, ui::UiContext& context, double
     r.stop_on_fall = false;  // the loop and the view keep running for the whole measurement
     r.control_dt_s = control_dt_s;
     r.plan.notes = "live-view measurement (--measure-live)";
+    if (!can_interface.isEmpty()) {
+      r.plan.params.mode = SessionMode::kHardware;
+      r.can_plugin = can_plugin.toStdString();
+      r.can_interface = can_interface.toStdString();
+    }
     try {
       w->startSession(r);
     } catch (const std::exception& e) {
@@ -219,12 +225,13 @@ void startLiveMeasurement(ui::MainWindow& window, ui::UiContext& context, double
           "{\"startup_ms\": %lld, \"seconds\": %.2f, \"control_hz\": %.0f, \"ticks\": %llu, "
           "\"overruns\": %llu, \"frames_shown\": %llu, \"frames_rendered\": %llu, "
           "\"mean_fps\": %.2f, \"min_fps_1s\": %.2f, \"mean_fps_1s\": %.2f, \"render_ms\": %.2f, "
-          "\"ui_update_ms\": %.2f, \"control_thread_fifo\": %s}\n",
+          "\"ui_update_ms\": %.2f, \"control_thread_fifo\": %s, \"backend\": \"%s\"}\n",
           static_cast<long long>(startup_ms), v.elapsed_s, 1.0 / (control_dt_s > 0 ? control_dt_s : 0.02),
           static_cast<unsigned long long>(v.ticks), static_cast<unsigned long long>(v.overruns),
           static_cast<unsigned long long>(v.frames_shown), static_cast<unsigned long long>(v.frames_rendered),
           mean_fps, *fps_n ? *fps_min : 0.0, *fps_n ? *fps_sum / *fps_n : 0.0, v.mean_render_ms,
-          v.ui_update_ms, v.realtime_scheduling ? "true" : "false");
+          v.ui_update_ms, v.realtime_scheduling ? "true" : "false",
+          can_interface.isEmpty() ? "simulation" : "hardware");
       std::fflush(stdout);
       when([w] { return !w->live()->hasSession(); }, 30000, [] { QApplication::exit(0); });
     });

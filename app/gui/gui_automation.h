@@ -21,7 +21,10 @@ void startScreenshotTour(ui::MainWindow& window, ui::UiContext& context, const Q
 /// control period `control_dt_s`) with the live view, then prints one JSON line with the live
 /// view's frames/s, the control loop's ticks and overruns, and `startup` (process start to a
 /// usable window), and quits.
+/// With a non-empty `can_interface` the session runs on the exoskeleton (or
+/// exobalance-drive-sim) over `can_plugin`.
 void startLiveMeasurement(ui::MainWindow& window, ui::UiContext& context, double seconds,
-                          double control_dt_s, qint64 startup_ms);
+                          double control_dt_s, qint64 startup_ms, const QString& can_plugin = {},
+                          const QString& can_interface = {});
 
 }  // namespace exo::gui

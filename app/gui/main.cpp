@@ -2,7 +2,7 @@
 // of the GUI and connects them (DESIGN.md "Layout").
 //
 //   exobalance [--db FILE] [--settings FILE] [--screenshot-dir DIR]
-//              [--measure-live SECONDS [--control-hz HZ]]
+//              [--measure-live SECONDS [--control-hz HZ] [--can-plugin P --can-interface I]]
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -52,7 +52,14 @@ int main(int argc, char** argv) {
   QCommandLineOption rateOption(QStringLiteral("control-hz"),
                                 QApplication::translate("main", "Control rate of the --measure-live session (default 50)."),
                                 QStringLiteral("hz"), QStringLiteral("50"));
-  parser.addOptions({dbOption, settingsOption, shotsOption, measureOption, rateOption});
+  QCommandLineOption canPluginOption(QStringLiteral("can-plugin"),
+                                     QApplication::translate("main", "With --measure-live: run on the exoskeleton over this Qt CAN plugin."),
+                                     QStringLiteral("plugin"), QStringLiteral("socketcan"));
+  QCommandLineOption canInterfaceOption(QStringLiteral("can-interface"),
+                                        QApplication::translate("main", "With --measure-live: the exoskeleton's CAN interface (e.g. can0)."),
+                                        QStringLiteral("interface"));
+  parser.addOptions({dbOption, settingsOption, shotsOption, measureOption, rateOption, canPluginOption,
+                     canInterfaceOption});
   parser.process(app);
 
   exo::ui::UiSettings settings(parser.value(settingsOption));
@@ -98,8 +105,9 @@ int main(int argc, char** argv) {
       return 2;
     }
     // "usable": the window is shown and the event loop runs
-    QTimer::singleShot(0, &window, [&window, &context, seconds, hz, &startup] {
-      exo::gui::startLiveMeasurement(window, context, seconds, 1.0 / hz, startup.elapsed());
+    const QString plugin = parser.value(canPluginOption), canInterface = parser.value(canInterfaceOption);
+    QTimer::singleShot(0, &window, [&window, &context, seconds, hz, &startup, plugin, canInterface] {
+      exo::gui::startLiveMeasurement(window, context, seconds, 1.0 / hz, startup.elapsed(), plugin, canInterface);
     });
   } else if (!db->interrupted_at_open().empty()) {
     QTimer::singleShot(0, &window, [&window, &db] {

@@ -1,9 +1,14 @@
 // The emergency stop: the big button (and Esc) stops a running realtime session within one
 // control period — the control loop runs at most one more tick after the click — and the
-// session is stored as aborted with an emergency-stop event.
+// session is stored as aborted with an emergency-stop event. Pause holds the loop; closing the
+// window during a session asks first and then stops the session and stores it.
+#include <QApplication>
+#include <QMessageBox>
 #include <QPushButton>
+#include <QTimer>
 #include <QtTest>
 #include <chrono>
+#include <memory>
 #include <thread>
 
 #include "database/patient_repository.h"
@@ -124,6 +129,51 @@ class EmergencyStopTest : public QObject {
     QCOMPARE(window.currentScreen(), ui::MainWindow::Screen::kLive);  // shows what happened
     QSignalSpy stored(&live, &ui::LiveSessionScreen::sessionStored);
     QVERIFY(stored.wait(30000));
+  }
+
+  void closingTheWindowDuringASessionAsksThenEndsItSafely() {
+    test::UiFixture f(/*seed=*/true);
+    ui::MainWindow window(*f.context);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    window.startSession(realtimeSession(*f.db));
+    ui::LiveSessionScreen& live = *window.live();
+    QVERIFY(waitRunning(live, 5));
+    const int64_t id = SessionRepository(*f.db).ListAll().back().id;
+    // answers the question the window asks with `button` (polls until the box is up; after 5 s
+    // without one it gives up, so that a missing question fails the test instead of hanging it)
+    auto answer = [](QMessageBox::StandardButton button, bool* asked) {
+      auto* poll = new QTimer;
+      auto waited = std::make_shared<int>(0);
+      QObject::connect(poll, &QTimer::timeout, poll, [poll, button, asked, waited] {
+        auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+        if (box && box->button(button)) {
+          *asked = true;
+          box->button(button)->click();
+        } else if ((*waited += 20) < 5000) {
+          return;
+        }
+        poll->deleteLater();
+        poll->stop();
+      });
+      poll->start(20);
+    };
+    bool asked = false;
+    answer(QMessageBox::No, &asked);
+    QVERIFY(!window.close());  // "No": the window stays and the session goes on
+    QVERIFY(asked);
+    QVERIFY(live.isRunning());
+    asked = false;
+    answer(QMessageBox::Yes, &asked);
+    QVERIFY(window.close());
+    QVERIFY(asked);
+    QVERIFY(!live.hasSession());  // stopped and stored before the window went
+    const SessionRecord record = SessionRepository(*f.db).Get(id);
+    QCOMPARE(record.status, SessionStatus::kAborted);
+    bool stopped = false;
+    for (const SessionEvent& e : SampleRepository(*f.db).ReadEvents(id)) stopped |= e.type == EventType::kStop;
+    QVERIFY2(stopped, "ended by an operator stop, not left running");
+    QVERIFY(SampleRepository(*f.db).CountSamples(id) > 0);
   }
 
   void pauseHoldsAndResumes() {

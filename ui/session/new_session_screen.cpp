@@ -99,6 +99,12 @@ NewSessionScreen::NewSessionScreen(UiContext& context, QWidget* parent)
   canPlugin_->setCurrentText(context_.settings.canPlugin());
   canInterface_->setObjectName(QStringLiteral("canInterface"));
   canInterface_->setText(context_.settings.canInterface());
+  // a connection saved in Settings applies to the next session planned here
+  connect(&context_.settings, &UiSettings::canConnectionChanged, this,
+          [this](const QString& plugin, const QString& interface) {
+            canPlugin_->setCurrentText(plugin);
+            canInterface_->setText(interface);
+          });
   hardwareNote_->setObjectName(QStringLiteral("hardwareNote"));
   hardwareNote_->setWordWrap(true);
   hardwareNote_->setStyleSheet(QStringLiteral("color: #b00020;"));

@@ -27,6 +27,8 @@ SettingsScreen::SettingsScreen(UiContext& context, QWidget* parent)
       radians_(new QRadioButton(tr("radians (rad)"))),
       status_(new QLabel) {
   setObjectName(QStringLiteral("settingsScreen"));
+  status_->setObjectName(QStringLiteral("settingsStatus"));
+  status_->setWordWrap(true);
   UiSettings& s = context_.settings;
   database_->setObjectName(QStringLiteral("settingsDatabase"));
   database_->setText(s.databaseFile().isEmpty() ? UiSettings::defaultDatabaseFile() : s.databaseFile());
@@ -105,11 +107,19 @@ void SettingsScreen::onBrowse() {
 void SettingsScreen::onApply() {
   UiSettings& s = context_.settings;
   const QString db = database_->text().trimmed();
+  const QString before = s.databaseFile();
   s.setDatabaseFile(db == UiSettings::defaultDatabaseFile() ? QString() : db);
+  // only a changed preference announces a change (the file in use may come from --db)
+  const bool dbChanged = s.databaseFile() != before && db != context_.databaseFile();
   s.setCanPlugin(plugin_->currentText().trimmed());
   s.setCanInterface(interface_->text().trimmed());
-  status_->setText(db != context_.databaseFile() ? tr("Saved. The database file changes at the next start.")
-                                                 : tr("Saved."));
+  if (!s.save()) {
+    status_->setText(tr("The settings could not be written to %1: they apply until ExoBalance "
+                        "is closed. Check that the file and its folder are writable.")
+                         .arg(s.fileName()));
+    return;
+  }
+  status_->setText(dbChanged ? tr("Saved. The database file changes at the next start.") : tr("Saved."));
 }
 
 }  // namespace exo::ui

@@ -24,14 +24,18 @@ QString UiSettings::canPlugin() const {
   return settings_->value(QStringLiteral("can/plugin"), QStringLiteral("socketcan")).toString();
 }
 void UiSettings::setCanPlugin(const QString& plugin) {
+  if (plugin == canPlugin()) return;
   settings_->setValue(QStringLiteral("can/plugin"), plugin);
+  emit canConnectionChanged(plugin, canInterface());
 }
 
 QString UiSettings::canInterface() const {
   return settings_->value(QStringLiteral("can/interface"), QStringLiteral("can0")).toString();
 }
 void UiSettings::setCanInterface(const QString& interface) {
+  if (interface == canInterface()) return;
   settings_->setValue(QStringLiteral("can/interface"), interface);
+  emit canConnectionChanged(canPlugin(), interface);
 }
 
 AngleUnit UiSettings::angleUnit() const {
@@ -45,6 +49,11 @@ void UiSettings::setAngleUnit(AngleUnit unit) {
   settings_->setValue(QStringLiteral("display/angles"),
                       unit == AngleUnit::kRadians ? QStringLiteral("radians") : QStringLiteral("degrees"));
   emit angleUnitChanged(unit);
+}
+
+bool UiSettings::save() {
+  settings_->sync();
+  return settings_->status() == QSettings::NoError;
 }
 
 QString UiSettings::defaultDatabaseFile() {

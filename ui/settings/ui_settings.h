@@ -24,13 +24,21 @@ class UiSettings : public QObject {
   void setDatabaseFile(const QString& path);
   /// Qt SerialBus plugin of the CAN bus ("socketcan" for a real bus, "virtualcan" for tests).
   QString canPlugin() const;
+  /// Stores `plugin`; emits canConnectionChanged() when it differs.
   void setCanPlugin(const QString& plugin);
   /// CAN interface name ("can0", or "tcp://localhost:35468/can0" for virtualcan).
   QString canInterface() const;
+  /// Stores `interface`; emits canConnectionChanged() when it differs.
   void setCanInterface(const QString& interface);
   /// Unit of displayed angles.
   AngleUnit angleUnit() const;
   void setAngleUnit(AngleUnit unit);
+
+  /// Writes the preferences to the file now; false when it could not be written (read-only
+  /// file or folder), the values then live only until the application ends.
+  bool save();
+  /// The settings file, for messages.
+  QString fileName() const { return settings_->fileName(); }
 
   /// The default database file: <AppDataLocation>/exobalance.db.
   static QString defaultDatabaseFile();
@@ -38,6 +46,8 @@ class UiSettings : public QObject {
  signals:
   /// The angle unit changed: screens redraw their angles.
   void angleUnitChanged(exo::ui::AngleUnit unit);
+  /// The CAN plugin or interface changed: the New session screen takes them over.
+  void canConnectionChanged(const QString& plugin, const QString& interface);
 
  private:
   std::unique_ptr<QSettings> settings_;

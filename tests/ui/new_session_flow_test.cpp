@@ -15,6 +15,7 @@
 #include "database/sample_repository.h"
 #include "database/session_repository.h"
 #include "tests/ui/ui_fixture.h"
+#include "tests/ui/widget_input.h"
 #include "ui/common/background_task.h"
 #include "ui/main_window.h"
 #include "ui/patients/patients_screen.h"
@@ -23,29 +24,9 @@
 #include "ui/session/new_session_screen.h"
 
 using namespace exo;
-
-namespace {
-
-template <typename T>
-T* child(QWidget& parent, const char* name) {
-  T* w = parent.findChild<T*>(QString::fromLatin1(name));
-  if (!w) qFatal("no widget %s", name);
-  return w;
-}
-
-void retype(QWidget* w, const QString& text) {
-  w->setFocus();
-  QTest::keyClick(w, Qt::Key_A, Qt::ControlModifier);
-  QTest::keyClick(w, Qt::Key_Delete);
-  QTest::keyClicks(w, text);
-}
-
-// a radio button reacts to clicks on its indicator and text, not on the empty rest of its row
-void clickLabel(QRadioButton* button) {
-  QTest::mouseClick(button, Qt::LeftButton, {}, QPoint(8, button->height() / 2));
-}
-
-}  // namespace
+using test::child;
+using test::retype;
+using test::clickLabel;
 
 class NewSessionFlowTest : public QObject {
   Q_OBJECT

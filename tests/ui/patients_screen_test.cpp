@@ -11,26 +11,14 @@
 #include "database/audit_log.h"
 #include "database/patient_repository.h"
 #include "tests/ui/ui_fixture.h"
+#include "tests/ui/widget_input.h"
 #include "ui/patients/patients_screen.h"
 
 using namespace exo;
+using test::child;
+using test::retype;
 
 namespace {
-
-template <typename T>
-T* child(QWidget& parent, const char* name) {
-  T* w = parent.findChild<T*>(QString::fromLatin1(name));
-  if (!w) qFatal("no widget %s", name);
-  return w;
-}
-
-// replaces the text of a line edit or spin box as a user would: select all, type
-void retype(QWidget* w, const QString& text) {
-  w->setFocus();
-  QTest::keyClick(w, Qt::Key_A, Qt::ControlModifier);
-  QTest::keyClick(w, Qt::Key_Delete);
-  QTest::keyClicks(w, text);
-}
 
 void clickRow(QTableView* view, int row) {
   const QRect r = view->visualRect(view->model()->index(row, 0));

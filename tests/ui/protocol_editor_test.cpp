@@ -12,27 +12,16 @@
 #include "core/sim/protocol.h"
 #include "database/protocol_repository.h"
 #include "tests/ui/ui_fixture.h"
+#include "tests/ui/widget_input.h"
 #include "ui/common/field_message.h"
 #include "ui/protocols/event_form.h"
 #include "ui/protocols/protocol_editor.h"
 
 using namespace exo;
+using test::child;
+using test::retype;
 
 namespace {
-
-template <typename T>
-T* child(QWidget& parent, const char* name) {
-  T* w = parent.findChild<T*>(QString::fromLatin1(name));
-  if (!w) qFatal("no widget %s", name);
-  return w;
-}
-
-void retype(QWidget* w, const QString& text) {
-  w->setFocus();
-  QTest::keyClick(w, Qt::Key_A, Qt::ControlModifier);
-  QTest::keyClick(w, Qt::Key_Delete);
-  QTest::keyClicks(w, text);
-}
 
 void choose(QComboBox* box, const QString& data) {
   const int i = box->findData(data);

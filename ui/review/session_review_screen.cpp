@@ -178,7 +178,7 @@ SessionReviewScreen::SessionReviewScreen(UiContext& context, QWidget* parent)
   connect(picker_, &QComboBox::currentIndexChanged, this, &SessionReviewScreen::onPicked);
   connect(saveNotes_, &QPushButton::clicked, this, &SessionReviewScreen::onSaveNotes);
   connect(&context_.settings, &UiSettings::angleUnitChanged, this, [this] {
-    if (data_) show(*data_);
+    if (data_) showLoaded(*data_);
   });
   refresh();
 }
@@ -246,7 +246,7 @@ void SessionReviewScreen::openSession(int64_t id) {
     }
     data_ = loaded;
     shown_id_ = id;
-    show(*loaded);
+    showLoaded(*loaded);
     emit sessionShown(id);
   };
   if (context_.tasks) {
@@ -271,7 +271,7 @@ void SessionReviewScreen::clearPlots() {
   }
 }
 
-void SessionReviewScreen::show(const Loaded& d) {
+void SessionReviewScreen::showLoaded(const Loaded& d) {
   const SessionRecord& r = d.summary.record;
   const AngleUnit unit = context_.settings.angleUnit();
   QString who = d.summary.patient_code.isEmpty() ? tr("no patient") : tr("patient %1").arg(d.summary.patient_code);

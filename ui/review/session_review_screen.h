@@ -50,7 +50,7 @@ class SessionReviewScreen : public QWidget {
   };
   void onPicked(int index);
   void onSaveNotes();
-  void show(const Loaded& data);
+  void showLoaded(const Loaded& data);
   void showMetrics();
   void clearPlots();
 

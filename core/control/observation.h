@@ -7,7 +7,7 @@
 // (orientation, phase); pelvis x, y are left out (walking is translation invariant), ZMP and
 // support centre are relative to the pelvis in the heading frame (yaw removed).
 //
-// Observation v1 (112 floats):
+// Observation (112 floats, v1 and v2):
 //   [0, 30)    q̂: reference joint angles at the current phase, rad        (S_c)
 //   [30, 60)   q: joint angles, rad
 //   [60, 90)   q̇ × 0.1: joint velocities, rad/s scaled
@@ -22,11 +22,16 @@
 //   [106, 110) force-bearing segment one-hot (right thigh, left thigh, right shank, left shank)
 //   [110, 112) sin, cos of 2π·phase
 //
-// Action v1 (60 floats, clipped to [-1, 1]): residuals around the reference (§2.1's target
+// Action (60 floats, clipped to [-1, 1]): residuals around the reference (§2.1's target
 // positions and velocities of the 30 joints):
 //   target q_i  = q̂_i  + 0.4 rad   × a_i        (i < 30)
-//   target q̇_i = q̂̇_i + 2.0 rad/s × a_{30+i}
+//   target q̇_i = q̂̇_i + 0.5 rad/s × a_{30+i}
 // The untrained policy (a = 0) is therefore whole-body position control of the reference.
+//
+// Versions: v1 had 2 rad/s per unit of velocity residual; with kd = 100 N m s/rad that is
+// 200 N m per unit, so exploration noise alone (σ ≈ 0.37) shook every joint with ±74 N m.
+// v2 (observation unchanged) takes 0.5 rad/s: the velocity residual now corrects damping
+// rather than dominating the PD law.
 
 #include <cstddef>
 #include <cstdint>
@@ -36,16 +41,16 @@
 
 namespace exo {
 
-inline constexpr uint32_t kObservationSpecVersion = 1;
+inline constexpr uint32_t kObservationSpecVersion = 2;
 inline constexpr std::size_t kObservationSize = 112;
 inline constexpr std::size_t kActionSize = 60;
 inline constexpr double kActionPositionScale = 0.4;  ///< rad per unit action
-inline constexpr double kActionVelocityScale = 2.0;  ///< rad/s per unit action
+inline constexpr double kActionVelocityScale = 0.5;  ///< rad/s per unit action
 
-/// Writes the spec-v1 observation into `out` (kObservationSize floats); `reference` is the
+/// Writes the observation into `out` (kObservationSize floats); `reference` is the
 /// reference at the state's phase, `phase` in [0, 1). No allocation; any thread.
 void BuildObservation(const RobotState& state, const GaitState& reference, double phase, float* out);
-/// Turns a spec-v1 action (kActionSize floats) into PD targets around `reference`.
+/// Turns an action (kActionSize floats) into PD targets around `reference`.
 /// Non-finite entries count as 0. No allocation.
 void ActionToTargets(const GaitState& reference, const float* action, JointTargets* targets);
 /// Targets equal to the reference (position control of all 30 joints).

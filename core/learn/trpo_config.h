@@ -35,9 +35,10 @@ struct TrpoConfig {
   /// 30 Hz as in DeepMimic. 0 = only the environment ends episodes.
   int max_episode_steps = 600;
   uint64_t seed = 1;  ///< every random stream derives from this
-  /// initial log σ of the Gaussian policy in action units: σ = e^-1 ≈ 0.37. With the residual
-  /// action of core/sim (target = reference + scale·a) the initial exploration is 0.37·scale.
-  float initial_log_std = -1.0f;
+  /// initial log σ of the Gaussian policy in action units: σ = e^-1.3 ≈ 0.27. With the residual
+  /// action of core/control/observation.h (target = reference + scale·a) the initial
+  /// exploration is 0.27·scale: 0.11 rad and 0.14 rad/s.
+  float initial_log_std = -1.3f;
   std::vector<int> policy_hidden = {512, 512};       ///< Table 1
   std::vector<int> value_hidden = {256, 256};        ///< Table 1
   Activation hidden_activation = Activation::kTanh;  ///< Table 1

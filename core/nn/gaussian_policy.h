@@ -21,7 +21,7 @@ class GaussianPolicy {
   struct Options {
     std::vector<int> hidden = {512, 512};  ///< hidden widths (Table 1)
     Activation hidden_activation = Activation::kTanh;
-    float initial_log_std = -1.0f;  ///< log σ at start (σ ≈ 0.37 action units)
+    float initial_log_std = -1.3f;  ///< log σ at start (σ ≈ 0.27 action units)
     float hidden_gain = 1.0f;       ///< orthogonal-init gain, hidden layers
     /// orthogonal-init gain of the output layer; small so that the untrained mean is ≈ 0
     /// (with residual actions: ≈ the reference, i.e. position control)

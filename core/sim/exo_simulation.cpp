@@ -69,6 +69,7 @@ ExoSimulation::ExoSimulation(const SimConfig& config, std::shared_ptr<const Refe
     dof_adr_[i] = m->jnt_dofadr[j];
     actuator_[i] = a;
     kp_[i] = DefaultKp(name);
+    kd_[i] = m->dof_damping[dof_adr_[i]];
     torque_limit_[i] = m->actuator_ctrlrange[2 * a + 1];
     if (IsExoJoint(i)) torque_limit_[i] = config_.drive.peak_torque_nm;
   }
@@ -95,10 +96,9 @@ ExoSimulation::ExoSimulation(const SimConfig& config, std::shared_ptr<const Refe
   Reset(0.0);
 }
 
-double ExoSimulation::Kd(std::size_t joint) const { return model_->dof_damping[dof_adr_[joint]]; }
-
 void ExoSimulation::SetGains(std::size_t joint, double kp, double kd) {
   kp_[joint] = kp;
+  kd_[joint] = kd;
   model_->dof_damping[dof_adr_[joint]] = kd;
 }
 
@@ -153,13 +153,22 @@ void ExoSimulation::ComputeTorques(const JointTargets& t) {
   mjData* d = data_.get();
   for (std::size_t i = 0; i < kJointCount; ++i) {
     const double q = d->qpos[qpos_adr_[i]], qd = d->qvel[dof_adr_[i]];
-    // -kd qd is the joint damping (implicit); kd * target velocity is feed-forward
-    double tau = kp_[i] * (t.q[i] - q) + Kd(i) * t.qd[i];
-    double limit = torque_limit_[i];
-    if (IsExoJoint(i) && tau * qd > 0) {
-      limit *= std::max(0.0, 1.0 - std::abs(qd) / config_.drive.no_load_speed_rad_s);
+    // -kd qd is the joint damping (MuJoCo, implicit: stable at 5 ms for light segments and
+    // against joint limits); kd * target velocity is feed-forward
+    if (!IsExoJoint(i)) {
+      d->ctrl[actuator_[i]] = std::clamp(kp_[i] * (t.q[i] - q) + kd_[i] * t.qd[i], -torque_limit_[i],
+                                         torque_limit_[i]);
+      continue;
     }
-    d->ctrl[actuator_[i]] = std::clamp(tau, -limit, limit);
+    // An exo drive's damping is the motor's own torque: the whole PD law shares the peak torque
+    // and the torque-speed line. MuJoCo's damping alone would brake a 6 rad/s swing knee with
+    // 600 N m that the 150 N m drive could never overcome. The motor therefore commands the
+    // clipped PD torque plus kd qd, which the implicit damping takes away again.
+    double limit = torque_limit_[i];
+    const double tau = kp_[i] * (t.q[i] - q) + kd_[i] * (t.qd[i] - qd);
+    if (tau * qd > 0) limit *= std::max(0.0, 1.0 - std::abs(qd) / config_.drive.no_load_speed_rad_s);
+    drive_torque_[i] = std::clamp(tau, -limit, limit);
+    d->ctrl[actuator_[i]] = drive_torque_[i] + kd_[i] * qd;
   }
 }
 

@@ -61,11 +61,14 @@ class ExoSimulation {
   /// Advances one control period with PD servos towards `targets`.
   TickStatus Step(const JointTargets& targets);
 
-  /// Gains of joint i (model order): kp in N m/rad, kd in N m s/rad (kd lives in the MJCF's
-  /// joint damping, integrated implicitly). Changing kd changes the model's damping.
+  /// Gains of joint i (model order): kp in N m/rad, kd in N m s/rad. kd is the MJCF's joint
+  /// damping (integrated implicitly); for the exo drives it counts inside the torque limits.
   void SetGains(std::size_t joint, double kp, double kd);
   double Kp(std::size_t joint) const { return kp_[joint]; }
-  double Kd(std::size_t joint) const;
+  double Kd(std::size_t joint) const { return kd_[joint]; }
+  /// Net torque of exo joint `joint` (model index) in the last physics step, N m: the PD law
+  /// including its damping, within the drive's peak torque and torque-speed line.
+  double DriveTorque(std::size_t joint) const { return drive_torque_[joint]; }
 
   /// Copies the measured state for a controller. No allocation.
   void FillState(RobotState* state) const;
@@ -128,7 +131,7 @@ class ExoSimulation {
   InteractionForceModel interaction_;
   PerturbationScheduler scheduler_;
   std::array<int, kJointCount> qpos_adr_{}, dof_adr_{}, actuator_{};
-  std::array<double, kJointCount> kp_{}, torque_limit_{};
+  std::array<double, kJointCount> kp_{}, kd_{}, torque_limit_{}, drive_torque_{};
   std::array<int, 5> segment_body_{}, segment_site_{};
   std::vector<bool> geom_is_foot_;
   std::array<ActivePush, PerturbationScheduler::kMaxEvents> pushes_{};

@@ -5,7 +5,10 @@
   the sum of its rows). Joint ranges: human range of motion (see docs in core/sim/README.md).
   Joint damping = the PD servo's kd (integrated implicitly by MuJoCo, stable for light segments);
   the kp part and the target-velocity feed-forward are computed by core/sim and applied through the
-  motor actuators below (ctrl = torque, N m). Exo motors: hip_y and knee_y, 150 N m peak. -->
+  motor actuators below (ctrl = torque, N m). Exo motors: hip_y and knee_y, 150 N m peak: core/sim
+  limits their net torque (PD including damping) to the drive's peak and torque-speed line and
+  commands that plus kd*qdot, which the implicit damping removes again; hence their ctrlrange
+  (150 + kd * 9.5 rad/s) is emulation headroom, not the drive's limit. -->
 <mujoco model="exobalance_human_exo">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.005" integrator="Euler" iterations="50"/>
@@ -192,16 +195,16 @@
     <motor name="left_elbow_y" joint="left_elbow_y" ctrlrange="-120 120"/>
     <motor name="left_wrist_y" joint="left_wrist_y" ctrlrange="-20 20"/>
     <motor name="right_hip_x" joint="right_hip_x" ctrlrange="-300 300"/>
-    <motor name="right_hip_y" joint="right_hip_y" ctrlrange="-150 150"/>
+    <motor name="right_hip_y" joint="right_hip_y" ctrlrange="-1100 1100"/>
     <motor name="right_hip_z" joint="right_hip_z" ctrlrange="-300 300"/>
-    <motor name="right_knee_y" joint="right_knee_y" ctrlrange="-150 150"/>
+    <motor name="right_knee_y" joint="right_knee_y" ctrlrange="-1100 1100"/>
     <motor name="right_ankle_x" joint="right_ankle_x" ctrlrange="-180 180"/>
     <motor name="right_ankle_y" joint="right_ankle_y" ctrlrange="-180 180"/>
     <motor name="right_ankle_z" joint="right_ankle_z" ctrlrange="-180 180"/>
     <motor name="left_hip_x" joint="left_hip_x" ctrlrange="-300 300"/>
-    <motor name="left_hip_y" joint="left_hip_y" ctrlrange="-150 150"/>
+    <motor name="left_hip_y" joint="left_hip_y" ctrlrange="-1100 1100"/>
     <motor name="left_hip_z" joint="left_hip_z" ctrlrange="-300 300"/>
-    <motor name="left_knee_y" joint="left_knee_y" ctrlrange="-150 150"/>
+    <motor name="left_knee_y" joint="left_knee_y" ctrlrange="-1100 1100"/>
     <motor name="left_ankle_x" joint="left_ankle_x" ctrlrange="-180 180"/>
     <motor name="left_ankle_y" joint="left_ankle_y" ctrlrange="-180 180"/>
     <motor name="left_ankle_z" joint="left_ankle_z" ctrlrange="-180 180"/>

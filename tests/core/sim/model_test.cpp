@@ -112,8 +112,8 @@ class ModelTest : public QObject {
       const std::string name(kJointNames[e]);
       QVERIFY2(name.ends_with("hip_y") || name.ends_with("knee_y"), name.c_str());
       const int a = Id(m, mjOBJ_ACTUATOR, name);
-      QCOMPARE(m->actuator_ctrlrange[2 * a], -150.0);
-      QCOMPARE(m->actuator_ctrlrange[2 * a + 1], 150.0);
+      // headroom for the damping that core/sim adds back (exo_simulation.cpp ComputeTorques)
+      QVERIFY(m->actuator_ctrlrange[2 * a + 1] >= 150.0 + m->dof_damping[m->jnt_dofadr[Id(m, mjOBJ_JOINT, name)]] * 9.5);
       QCOMPARE(m->actuator_gear[6 * a], 1.0);  // ctrl is the joint torque in N m
     }
     QCOMPARE(ExoDriveLimits{}.peak_torque_nm, 150.0);
@@ -143,9 +143,9 @@ class ModelTest : public QObject {
     const mjModel* m = sim.Model();
     const mjData* d = sim.Data();
     for (std::size_t j : {rk, lk}) {
-      const double ctrl = d->ctrl[Id(m, mjOBJ_ACTUATOR, std::string(kJointNames[j]))];
-      QVERIFY2(ctrl >= -peak - 1e-9 && ctrl < -0.98 * peak,
-               qPrintable(QString("%1: %2 N m, peak %3").arg(kJointNames[j].data()).arg(ctrl).arg(peak)));
+      const double net = sim.DriveTorque(j);
+      QVERIFY2(net >= -peak - 1e-9 && net < -0.98 * peak,
+               qPrintable(QString("%1: %2 N m, peak %3").arg(kJointNames[j].data()).arg(net).arg(peak)));
     }
     const double hip_x = d->ctrl[Id(m, mjOBJ_ACTUATOR, "right_hip_x")];
     QVERIFY2(std::abs(hip_x) <= 300 + 1e-9 && std::abs(hip_x) > 100, qPrintable(QString::number(hip_x)));

@@ -3,6 +3,7 @@
 //
 //   exobalance [--db FILE] [--settings FILE] [--screenshot-dir DIR]
 //              [--measure-live SECONDS [--control-hz HZ] [--can-plugin P --can-interface I]]
+//              [--hw-config FILE]
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -58,8 +59,11 @@ int main(int argc, char** argv) {
   QCommandLineOption canInterfaceOption(QStringLiteral("can-interface"),
                                         QApplication::translate("main", "With --measure-live: the exoskeleton's CAN interface (e.g. can0)."),
                                         QStringLiteral("interface"));
+  QCommandLineOption hwConfigOption(QStringLiteral("hw-config"),
+                                    QApplication::translate("main", "The exoskeleton's drive configuration (default: resources/hw/exo_drives.json)."),
+                                    QStringLiteral("file"), QString::fromStdString(exo::gui::GuiSessionLauncher::DefaultHwConfigPath()));
   parser.addOptions({dbOption, settingsOption, shotsOption, measureOption, rateOption, canPluginOption,
-                     canInterfaceOption});
+                     canInterfaceOption, hwConfigOption});
   parser.process(app);
 
   exo::ui::UiSettings settings(parser.value(settingsOption));
@@ -89,7 +93,7 @@ int main(int argc, char** argv) {
                  db->interrupted_at_open().size());
   }
 
-  exo::gui::GuiSessionLauncher launcher(db->file_name(), gait);
+  exo::gui::GuiSessionLauncher launcher(db->file_name(), gait, parser.value(hwConfigOption).toStdString());
   exo::ui::UiContext context{*db, launcher, settings, nullptr, who};
   exo::ui::MainWindow window(context);
   window.show();

@@ -3,7 +3,7 @@
 set(CMAKE_AUTOMOC ON)
 if(TARGET exobalance)
   foreach(name patients_screen protocol_editor new_session_flow emergency_stop report_export
-      settings_screen session_review_screen background_task demo_data)
+      settings_screen session_review_screen background_task demo_data live_session_screen)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cpp)
       exo_add_test(${name}_test SOURCES ${name}_test.cpp LIBS exo_gui_wiring LABELS ui TIMEOUT 180)
       set_property(TEST ${name}_test APPEND PROPERTY ENVIRONMENT "LP_NUM_THREADS=1")

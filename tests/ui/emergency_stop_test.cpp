@@ -66,6 +66,14 @@ bool waitRunning(ui::LiveSessionScreen& live, uint64_t ticks) {
     auto s = live.currentSnapshot();
     if (s && s->ticks >= ticks) return true;
   }
+  // what the loop did instead
+  if (auto s = live.currentSnapshot()) {
+    qWarning("after 5 s: %llu ticks, outcome %d, session time %.3f s, running %d",
+             static_cast<unsigned long long>(s->ticks), static_cast<int>(s->outcome), s->sample.time_s,
+             live.isRunning());
+  } else {
+    qWarning("after 5 s: no session attached");
+  }
   return false;
 }
 

@@ -3,6 +3,7 @@
 // One progress line per iteration, a CSV log (train.csv), a checkpoint every 20 iterations
 // (Table 10's saving interval) and on SIGINT/SIGTERM, a reward plot (reward.png).
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -53,6 +54,13 @@ int Train(const std::vector<std::string>& argv) {
   auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
   ExoEnvironmentConfig env_config;
   env_config.stage = stage;
+  // the training assist fades linearly over the stage's steps (set between iterations below)
+  auto assist = std::make_shared<std::atomic<double>>(stage.assist_from);
+  const auto assist_at = [&stage, max_steps](int64_t steps) {
+    const double done = std::clamp(static_cast<double>(steps) / static_cast<double>(max_steps), 0.0, 1.0);
+    return stage.assist_from + (stage.assist_to - stage.assist_from) * done;
+  };
+  env_config.assist_strength = [assist] { return assist->load(); };
   const auto factory = [gait, env_config](int) -> std::unique_ptr<Environment> {
     return std::make_unique<ExoEnvironment>(env_config, gait);
   };
@@ -89,7 +97,7 @@ int Train(const std::vector<std::string>& argv) {
   if (!csv) throw std::runtime_error("cannot write " + csv_path);
   if (new_csv) {
     csv << "iteration,total_steps,mean_episode_return,mean_episode_length,episodes_finished,kl,"
-           "entropy,value_loss,step_accepted,steps_per_second,seconds\n";
+           "entropy,value_loss,step_accepted,steps_per_second,seconds,assist\n";
   }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
@@ -103,18 +111,19 @@ int Train(const std::vector<std::string>& argv) {
             << stage.w_b << " s " << stage.w_s << ", gamma " << stage.gamma << ", friction "
             << stage.friction << "; until " << max_steps << " steps; out " << out << std::endl;
   while (trainer->total_steps() < max_steps && !g_interrupted.load()) {
+    assist->store(assist_at(trainer->total_steps()));
     const IterationStats s = trainer->Iterate();
     const double eta = s.steps_per_second > 0 ? (max_steps - s.total_steps) / s.steps_per_second : 0;
     std::cout << "it " << trainer->iteration() << " steps " << s.total_steps << " return "
               << Fmt("%.3f", s.mean_episode_return) << " len " << Fmt("%.1f", s.mean_episode_length)
               << " kl " << Fmt("%.4f", s.kl) << " entropy " << Fmt("%.2f", s.entropy) << " steps/s "
               << Fmt("%.0f", s.steps_per_second) << " (rollout " << Fmt("%.1f", s.rollout_seconds) << " s of "
-              << Fmt("%.1f", s.seconds) << " s) eta " << Fmt("%.0f", eta / 60) << " min"
-              << std::endl;
+              << Fmt("%.1f", s.seconds) << " s) assist " << Fmt("%.2f", assist->load()) << " eta "
+              << Fmt("%.0f", eta / 60) << " min" << std::endl;
     csv << trainer->iteration() << ',' << s.total_steps << ',' << s.mean_episode_return << ','
         << s.mean_episode_length << ',' << s.episodes_finished << ',' << s.kl << ',' << s.entropy
         << ',' << s.value_loss << ',' << s.step_accepted << ',' << s.steps_per_second << ','
-        << s.seconds << '\n';
+        << s.seconds << ',' << assist->load() << '\n';
     csv.flush();
     if (trainer->iteration() % kSaveInterval == 0) save();
   }

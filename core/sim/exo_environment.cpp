@@ -34,6 +34,7 @@ void ExoEnvironment::Reset(uint64_t seed, float* observation) {
   rng_.seed(seed);
   std::uniform_real_distribution<double> unit(0, 1);
   const double phase = unit(rng_) < config_.reference_start_share ? unit(rng_) : 0.0;
+  if (config_.assist_strength) sim_.SetAssistStrength(config_.assist_strength());
   sim_.Reset(phase);
   steps_ = 0;
   Observe(observation);

@@ -2,6 +2,7 @@
 // The BDMG's training environment (paper §2): ExoSimulation + observation/action spec v1 +
 // the rewards of §2.2 weighted per curriculum stage.
 
+#include <functional>
 #include <memory>
 #include <random>
 
@@ -31,6 +32,10 @@ struct ExoEnvironmentConfig {
   StageConfig stage = Stage(1);
   double episode_seconds = 20;   ///< DeepMimic's episode length
   double reference_start_share = 1.0;  ///< share of episodes starting at a random phase (RSI)
+  /// Training assist strength for the next episode, read at every Reset (empty: none). The
+  /// trainer fades it over a stage (StageConfig::assist_from/to); it changes only between
+  /// iterations, so rollouts stay deterministic.
+  std::function<double()> assist_strength;
 };
 
 /// Environment implementation; one per rollout worker thread.

@@ -38,6 +38,7 @@ void SimConfig::Validate() const {
         body_weight_support, "[0, 0.5] (share of body weight)");
   Check(control_dt >= 0.005 && control_dt <= 0.1, "control_dt", control_dt, "[0.005, 0.1] s");
   Check(fall_height_m > 0.1 && fall_height_m < 0.9, "fall_height_m", fall_height_m, "(0.1, 0.9) m");
+  Check(assist.strength >= 0 && assist.strength <= 1, "assist.strength", assist.strength, "[0, 1]");
   Check(drive.peak_torque_nm > 0, "drive.peak_torque_nm", drive.peak_torque_nm, "> 0");
   Check(drive.no_load_speed_rad_s > 0, "drive.no_load_speed_rad_s", drive.no_load_speed_rad_s, "> 0");
 }
@@ -186,10 +187,33 @@ void ExoSimulation::ApplyExternalForces() {
     }
     applied_force_ += p.force;
   }
+  if (config_.assist.strength > 0) ApplyAssist();
   if (config_.body_weight_support > 0) {
     const double lift = config_.body_weight_support * total_mass_ * -model_->opt.gravity[2];
     d->xfrc_applied[6 * pelvis_body_ + 2] += lift;
     applied_force_.z() += lift;
+  }
+}
+
+void ExoSimulation::SetAssistStrength(double strength) {
+  Check(strength >= 0 && strength <= 1, "assist.strength", strength, "[0, 1]");
+  config_.assist.strength = strength;
+}
+
+void ExoSimulation::ApplyAssist() {
+  // wrench on the pelvis, world frame; not part of applied_force_ (a training aid, not a push)
+  const mjData* d = data_.get();
+  const TrainingAssist& a = config_.assist;
+  const Eigen::Quaterniond q(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
+  const Eigen::AngleAxisd error(reference_.root_quat * q.conjugate());
+  const Eigen::Vector3d omega = q * Eigen::Vector3d(d->qvel + 3);  // body → world
+  const Eigen::Vector3d torque = a.strength * (a.orientation_nm_per_rad * error.angle() * error.axis() -
+                                               a.angular_damping_nms * (omega - reference_.root_angvel));
+  Eigen::Vector3d force = -a.strength * a.velocity_damping_ns_per_m * (Eigen::Vector3d(d->qvel) - reference_.root_vel);
+  force.z() = 0;
+  for (int k = 0; k < 3; ++k) {
+    data_->xfrc_applied[6 * pelvis_body_ + k] += force[k];
+    data_->xfrc_applied[6 * pelvis_body_ + 3 + k] += torque[k];
   }
 }
 

@@ -27,6 +27,17 @@ struct ExoDriveLimits {
   double no_load_speed_rad_s = 8;  ///< rad/s at the joint
 };
 
+/// A training aid, never used in sessions or evaluation (strength 0): a "virtual assistant"
+/// (Yu, Turk & Liu 2018, curriculum learning of locomotion) that pulls the pelvis towards the
+/// reference orientation and velocity with a spring-damper wrench, faded out during training so
+/// that the policy learns to walk before it must learn to balance alone (model card).
+struct TrainingAssist {
+  double strength = 0;             ///< 0 off … 1 full gains below
+  double orientation_nm_per_rad = 1500;   ///< pelvis orientation error → torque
+  double angular_damping_nms = 300;       ///< pelvis angular velocity error → torque
+  double velocity_damping_ns_per_m = 400; ///< horizontal pelvis velocity error → force
+};
+
 /// Simulation settings. Rates: physics step from the MJCF (5 ms), control step control_dt.
 struct SimConfig {
   std::string model_path = DefaultModelPath();
@@ -38,6 +49,7 @@ struct SimConfig {
   ExoDriveLimits drive;
   InteractionForceConfig force;
   BalanceConfig balance;
+  TrainingAssist assist;
 
   /// Throws std::invalid_argument naming the field, value and range if a value is out of range.
   void Validate() const;
@@ -104,6 +116,8 @@ class ExoSimulation {
   std::size_t Fired(std::size_t i) const { return fired_[i]; }
   /// Ends every perturbation that lasts "until released".
   void ReleasePerturbations();
+  /// Sets the training assist's strength in [0, 1] (SimConfig::assist).
+  void SetAssistStrength(double strength);
   const ReferenceGait& Gait() const { return *gait_; }
   const SimConfig& Config() const { return config_; }
   const mjModel* Model() const { return model_.get(); }
@@ -119,6 +133,7 @@ class ExoSimulation {
     bool active = false;
   };
   void ApplyExternalForces();
+  void ApplyAssist();
   void ComputeTorques(const JointTargets& targets);
   void StartFiredEvents();
   void UpdateFallAndTouchdown();

@@ -286,6 +286,65 @@ class EnvironmentTest : public QObject {
     }
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, Stage(0));
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, Stage(5));
+    // the training assist fades out by the end of stage 2; stages 3 and 4 train without it
+    QVERIFY(Stage(1).assist_from > Stage(1).assist_to);
+    QCOMPARE(Stage(2).assist_from, Stage(1).assist_to);
+    QCOMPARE(Stage(2).assist_to, 0.0);
+    for (int n : {3, 4}) QVERIFY(Stage(n).assist_from == 0 && Stage(n).assist_to == 0);
+  }
+
+  // The training assist (SimConfig::assist) holds the open-loop walker up for longer: under
+  // whole-body position control, over eight start phases, at least twice the upright time.
+  void assistHoldsThePelvisUp() {
+    const auto upright = [](double strength) {
+      SimConfig c;
+      c.assist.strength = strength;
+      ExoSimulation sim(c, test::WalkingGait());
+      double total = 0;
+      for (int k = 0; k < 8; ++k) {
+        sim.Reset(k / 8.0);
+        JointTargets t;
+        for (int i = 0; i < 250 && !sim.Fallen(); ++i) {
+          ReferenceTargets(sim.Reference(), &t);
+          sim.Step(t);
+        }
+        total += sim.Time();
+      }
+      return total / 8;
+    };
+    const double off = upright(0.0), on = upright(0.5);
+    QVERIFY2(on > 2 * off, qPrintable(QString("%1 s with the assist, %2 s without").arg(on).arg(off)));
+    SimConfig bad;
+    bad.assist.strength = 1.5;
+    try {
+      bad.Validate();
+      QFAIL("strength 1.5 accepted");
+    } catch (const std::invalid_argument& e) {
+      QVERIFY2(std::string(e.what()).find("assist.strength") != std::string::npos, e.what());
+    }
+  }
+
+  // The environment reads the assist strength at every reset (the trainer changes it between
+  // iterations): a reset at strength 0.5 walks like the simulation configured with 0.5.
+  void environmentTakesTheAssistAtReset() {
+    double strength = 0.0;
+    ExoEnvironmentConfig c = Config(1);
+    c.assist_strength = [&strength] { return strength; };
+    ExoEnvironment env(c, test::WalkingGait());
+    const auto run = [&env] {
+      Obs o;
+      Act zero{};
+      env.Reset(3, o.data());
+      int steps = 0;
+      while (steps < 250 && !env.Step(zero.data(), o.data()).terminated) ++steps;
+      return steps;
+    };
+    const int without = run();
+    strength = 0.5;
+    const int with = run();
+    QVERIFY2(with > without, qPrintable(QString("%1 steps with, %2 without").arg(with).arg(without)));
+    strength = 0.0;
+    QCOMPARE(run(), without);
   }
 
   void stageSetsTheFloorFriction_data() {

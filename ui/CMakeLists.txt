@@ -8,6 +8,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
   add_subdirectory(report)
 endif()
 
+add_subdirectory(records)
+
 exo_add_library(ui
   main_window.cpp
   common/background_task.cpp
@@ -21,7 +23,6 @@ exo_add_library(ui
   protocols/event_form.cpp
   protocols/protocol_editor.cpp
   protocols/protocol_event_model.cpp
-  protocols/protocol_rows.cpp
   protocols/protocols_screen.cpp
   review/series_chart.cpp
   review/session_review_screen.cpp
@@ -37,7 +38,7 @@ exo_add_library(ui
   trial/trial_export.cpp
   trial/trial_report_screen.cpp
   trial/trial_runs.cpp)
-target_link_libraries(exo_ui PUBLIC exo::database exo::render exo::session exo::sim exo::metrics
+target_link_libraries(exo_ui PUBLIC exo_ui_records exo::database exo::render exo::session exo::sim exo::metrics
   Qt6::Widgets Qt6::Charts)
 if(TARGET exo_ui_report)
   target_link_libraries(exo_ui PUBLIC exo_ui_report)

@@ -1,5 +1,7 @@
 #include "app/cli/clinic_support.h"
 
+#include "ui/records/protocol_rows.h"
+
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
@@ -75,47 +77,12 @@ SessionRecord RequireSession(const Database& db, int64_t id) {
   return *s;
 }
 
-std::vector<ProtocolEventRow> ToEventRows(const Protocol& protocol) {
-  std::vector<ProtocolEventRow> rows;
-  for (const PerturbationEvent& e : protocol.events) {
-    ProtocolEventRow r;
-    r.kind = PerturbationKindName(e.kind);
-    r.trigger_kind = TriggerTypeName(e.trigger);
-    switch (e.trigger) {
-      case TriggerType::kTime:
-        r.trigger_value = e.at_lo_s;
-        if (e.at_hi_s != e.at_lo_s) r.trigger_value_max = e.at_hi_s;
-        break;
-      case TriggerType::kPhase:
-        r.trigger_value = e.phase;
-        r.trigger_cycle = e.cycle;
-        break;
-      case TriggerType::kJointAngle:
-        r.trigger_value = e.flexion_rad;
-        r.trigger_rising = e.rising;
-        r.trigger_joint = std::string(kExoJointKeys[static_cast<std::size_t>(e.joint)]);
-        break;
-    }
-    r.segment.clear();
-    for (Segment s : e.segments) {
-      if (!r.segment.empty()) r.segment += '|';
-      r.segment += SegmentName(s);
-    }
-    r.magnitude_n = e.magnitude_lo_n;
-    if (e.magnitude_hi_n != e.magnitude_lo_n) r.magnitude_max_n = e.magnitude_hi_n;
-    r.direction = {e.direction.x(), e.direction.y(), e.direction.z()};
-    r.duration_s = e.duration_s;
-    rows.push_back(std::move(r));
-  }
-  return rows;
-}
-
 ProtocolRecord ToProtocolRecord(const Protocol& protocol, const std::string& json_text) {
   ProtocolRecord r;
   r.name = protocol.name;
   r.description = protocol.description;
   r.json = json_text;
-  r.events = ToEventRows(protocol);
+  r.events = ui::eventRows(protocol);
   return r;
 }
 

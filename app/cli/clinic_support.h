@@ -30,9 +30,8 @@ Patient RequirePatient(const Database& db, const std::string& code);
 /// The session with `id`; UsageError naming the id and the database when unknown.
 SessionRecord RequireSession(const Database& db, int64_t id);
 
-/// core/sim's protocol events as database rows (records.h ProtocolEventRow).
-std::vector<ProtocolEventRow> ToEventRows(const Protocol& protocol);
-/// A ProtocolRecord of a parsed protocol and its JSON text (stored verbatim).
+/// A ProtocolRecord of a parsed protocol and its JSON text (stored verbatim; the event rows
+/// from ui/records, as the GUI stores them).
 ProtocolRecord ToProtocolRecord(const Protocol& protocol, const std::string& json_text);
 
 /// A comma-separated list of positive session ids ("1,2,3" or ranges "4-6"); UsageError.

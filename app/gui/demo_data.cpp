@@ -7,7 +7,7 @@
 #include "database/patient_repository.h"
 #include "database/protocol_repository.h"
 #include "database/session_repository.h"
-#include "ui/protocols/protocol_rows.h"
+#include "ui/records/protocol_rows.h"
 
 namespace exo::gui {
 

@@ -155,7 +155,9 @@ class CliTest : public QObject {
     QVERIFY2(r.code == 0, qPrintable(Describe(r)));
     const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
     const double peak = j["peak_interaction_force_n"].toDouble();
-    QVERIFY2(peak > 20 && peak < 300, qPrintable(QString::number(peak)));
+    // the strap (§5.2) is a 4000 N/m spring towards its aim point on the thigh's arc: it starts
+    // at 60 N and grows while position control carries the leg on, at most k x 2r = 1920 N
+    QVERIFY2(peak > 20 && peak < 4000 * 2 * 0.24, qPrintable(QString::number(peak)));
   }
 
   void framesAreWrittenAsPng() {

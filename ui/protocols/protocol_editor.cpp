@@ -20,7 +20,7 @@
 #include "ui/common/user_message.h"
 #include "ui/protocols/event_form.h"
 #include "ui/protocols/protocol_event_model.h"
-#include "ui/protocols/protocol_rows.h"
+#include "ui/records/protocol_rows.h"
 #include "ui/settings/ui_settings.h"
 
 namespace exo::ui {

@@ -15,7 +15,7 @@
 #include "database/protocol_repository.h"
 #include "ui/common/user_message.h"
 #include "ui/protocols/protocol_editor.h"
-#include "ui/protocols/protocol_rows.h"
+#include "ui/records/protocol_rows.h"
 
 namespace exo::ui {
 

@@ -1,4 +1,4 @@
-#include "ui/protocols/protocol_rows.h"
+#include "ui/records/protocol_rows.h"
 
 #include <cmath>
 #include <stdexcept>

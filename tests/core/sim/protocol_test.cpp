@@ -181,8 +181,12 @@ class ProtocolTest : public QObject {
         QVERIFY2(k > 0 && previous < 0.15 && now >= 0.15, qPrintable(QString("%1 -> %2 rad").arg(previous).arg(now)));
         QVERIFY(sim.Interaction().Active());
         QCOMPARE(sim.Interaction().Leg(), ForceLeg::kRightThigh);
+        // 60 N at the start, then the strap's spring (k = 4000 N/m) over the thigh centre's
+        // travel in the step (r = 0.24 m at the hip's speed for 20 ms), twice for margin
         const double fx = sim.Interaction().LocalForce().x();
-        QVERIFY2(fx < -30 && fx > -90, qPrintable(QString("F_x %1 N").arg(fx)));
+        const double travel_n = 4000 * 0.24 * std::abs(sim.JointVelocity(test::kRightHipY)) * 0.02;
+        QVERIFY2(fx < -30 && fx > -(60 + 2 * travel_n),
+                 qPrintable(QString("F_x %1 N, spring over the step %2 N").arg(fx).arg(travel_n)));
         QVERIFY2(sim.PelvisRotation()(2, 2) > 0.95, "the pelvis is no longer upright");
         QVERIFY(sim.Scheduler().Events()[0].fired);
       }

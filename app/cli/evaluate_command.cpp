@@ -1,5 +1,5 @@
 // exobalance-cli evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S]
-//   [--seed N] [--friction F] [--json]
+//   [--seed N] [--friction F] [--wearer W] [--compliance-at S] [--json]
 // Deterministic controller, episodes from seeded random initial phases on flat ground, plus the
 // compliance check of §5.3 (resources/protocols/compliance_check.json: 40 N on the right thigh).
 
@@ -36,7 +36,7 @@ bool BZeroBeforeFall(const std::vector<Sample>& s) {
 }  // namespace
 
 int Evaluate(const std::vector<std::string>& argv) {
-  const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer"},
+  const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer", "compliance-at"},
                   {"json"});
   const int episodes = static_cast<int>(args.Integer("episodes", 20, 1, 10000));
   const uint64_t seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
@@ -100,11 +100,14 @@ int Evaluate(const std::vector<std::string>& argv) {
       {"b0_share_upright_pct", p.samples_upright > 0 ? 100.0 * p.b0_samples_upright / p.samples_upright : 0.0}};
   j["per_episode"] = per_episode;
 
-  // §5.3 compliance check: 40 N at 2 s on the right thigh, from phase 0
+  // §5.3 compliance check: 40 N at 2 s (--compliance-at) on the right thigh, from phase 0; an
+  // earlier instant compares policies that do not stay up for 2 s
+  const double compliance_at = args.Number("compliance-at", 2.0, 0.1, 5.0);
   app::SimulatedSessionOptions c = o;
   c.session.start_phase = 0;
-  c.session.duration_s = std::min(o.session.duration_s, 6.0);
+  c.session.duration_s = std::min(o.session.duration_s, compliance_at + 4.0);
   c.protocol = Protocol::Load(std::string(EXO_RESOURCE_DIR) + "/protocols/compliance_check.json");
+  c.protocol->events.at(0).at_lo_s = c.protocol->events.at(0).at_hi_s = compliance_at;
   const app::SimulatedSessionResult cr = app::RunSimulatedSession(c, gait);
   nlohmann::json curve = nlohmann::json::array();
   double start = -1, below = -1;

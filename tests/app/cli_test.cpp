@@ -88,6 +88,9 @@ class CliTest : public QObject {
     QTest::newRow("friction too low") << QStringList{"simulate", "--friction", "0.01"} << QStringList{"--friction"};
     QTest::newRow("unknown option") << QStringList{"simulate", "--speed", "3"} << QStringList{"--speed"};
     QTest::newRow("option without value") << QStringList{"simulate", "--seconds"} << QStringList{"--seconds"};
+    QTest::newRow("compliance check too late")
+        << QStringList{"evaluate", "--controller", "position", "--compliance-at", "9"}
+        << QStringList{"--compliance-at", "9"};
     QTest::newRow("unknown command") << QStringList{"fly"} << QStringList{"fly"};
     QTest::newRow("no command") << QStringList{} << QStringList{"usage"};
   }
@@ -158,6 +161,29 @@ class CliTest : public QObject {
     // the strap (§5.2) is a 4000 N/m spring towards its aim point on the thigh's arc: it starts
     // at 60 N and grows while position control carries the leg on, at most k x 2r = 1920 N
     QVERIFY2(peak > 20 && peak < 4000 * 2 * 0.24, qPrintable(QString::number(peak)));
+  }
+
+  // evaluate's JSON contract (issue 3 §5), and the compliance check at the instant asked for
+  void evaluatePrintsTheJsonContract() {
+    const Result r = Cli({"evaluate", "--controller", "position", "--episodes", "2", "--seconds", "2",
+                          "--seed", "3", "--compliance-at", "0.4", "--json"});
+    QVERIFY2(r.code == 0, qPrintable(Describe(r)));
+    const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    QCOMPARE(j["episodes"].toInt(), 2);
+    for (const char* k : {"fall_rate", "mean_distance_m", "mean_speed_mps", "gait_cycles_mean"}) {
+      QVERIFY2(IsNumber(j[k]), k);
+    }
+    QVERIFY(j["fall_rate"].toDouble() >= 0 && j["fall_rate"].toDouble() <= 1);
+    QCOMPARE(j["tracking_error_rad"].toObject().size(), 4);
+    QCOMPARE(j["zmp_support_pct"].toObject().size(), 5);
+    const QJsonObject c = j["compliance"].toObject();
+    QCOMPARE(c["initial_force_n"].toDouble(), 40.0);
+    QCOMPARE(c["leg"].toString(), QStringLiteral("right_thigh"));
+    // the event fires on the first control step that starts at or after 0.4 s
+    QVERIFY2(std::abs(c["applied_at_s"].toDouble() - 0.42) < 0.011, qPrintable(Describe(r)));
+    const QJsonArray curve = c["force_curve"].toArray();
+    QVERIFY(!curve.isEmpty());
+    QVERIFY2(curve[0].toArray()[1].toDouble() > 10, "the first force of the curve is below 10 N");
   }
 
   void framesAreWrittenAsPng() {

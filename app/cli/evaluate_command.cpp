@@ -1,5 +1,7 @@
 // exobalance-cli evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S]
-//   [--seed N] [--friction F] [--wearer W] [--compliance-at S] [--json]
+//   [--seed N] [--friction F] [--wearer W] [--compliance-at S] [--assist A] [--json]
+// --assist A: the training assist at strength A (SimConfig::assist), to see how far a policy is
+// from walking alone; never part of a figure (default 0).
 // Deterministic controller, episodes from seeded random initial phases on flat ground, plus the
 // compliance check of §5.3 (resources/protocols/compliance_check.json: 40 N on the right thigh).
 
@@ -36,7 +38,7 @@ bool BZeroBeforeFall(const std::vector<Sample>& s) {
 }  // namespace
 
 int Evaluate(const std::vector<std::string>& argv) {
-  const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer", "compliance-at"},
+  const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer", "compliance-at", "assist"},
                   {"json"});
   const int episodes = static_cast<int>(args.Integer("episodes", 20, 1, 10000));
   const uint64_t seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
@@ -45,6 +47,7 @@ int Evaluate(const std::vector<std::string>& argv) {
   o.model_path = args.Optional("model");
   o.session.duration_s = args.Number("seconds", 20, 0.1, 3600);
   o.sim.friction = args.Number("friction", 1.0, 0.05, 3.0);
+  o.sim.assist.strength = args.Number("assist", 0.0, 0.0, 1.0);
   o.keep_samples = true;
   auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
 
@@ -83,6 +86,7 @@ int Evaluate(const std::vector<std::string>& argv) {
   j["episodes"] = episodes;
   j["seconds_per_episode"] = o.session.duration_s;
   j["seed"] = seed;
+  j["assist"] = o.sim.assist.strength;
   j["fall_rate"] = p.falls / episodes;
   j["mean_distance_m"] = p.distance / episodes;
   j["mean_speed_mps"] = p.speed / episodes;

@@ -16,7 +16,7 @@ const char* kUsage =
     "usage: exobalance-cli <command> [options]\n"
     "  simulate --controller position|admittance|bdmg|optimal [--protocol FILE] [--seconds S] [--seed N]\n"
     "           [--friction F] [--frames DIR] [--json] [--model FILE] [--bws SHARE]\n"
-    "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--compliance-at S] [--json]\n"
+    "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--compliance-at S] [--assist A] [--json]\n"
     "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL]\n"
     "  plot-training --out PNG STAGE_CSV...   (reward curves of the curriculum stages, Figure 2)\n"
     "  patient add --db FILE --code C --name N --birth-year Y --sex female|male|other --height-m H --weight-kg W [--thigh-m L --shank-m L --diagnosis T --affected-side left|right|both|none --notes T --by WHO --json] | patient list --db FILE [--json]\n"

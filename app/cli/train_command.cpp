@@ -1,5 +1,8 @@
 // exobalance-cli train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init FILE]
-//   [--seed S] [--batch STEPS] [--workers W]
+//   [--seed S] [--batch STEPS] [--workers W] [--assist-adaptive START]
+// --assist-adaptive START: instead of the stage's linear fade, the training assist starts at
+// START and follows the policy: -0.005 after an iteration whose mean episode lasts ≥ 60 % of the
+// limit, +0.005 (up to START) below 30 %. On --resume it continues from the CSV's last value.
 // One progress line per iteration, a CSV log (train.csv), a checkpoint every 20 iterations
 // (Table 10's saving interval) and on SIGINT/SIGTERM, a reward plot (reward.png).
 
@@ -11,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <QtGui/QGuiApplication>
 
@@ -34,10 +38,26 @@ std::string Fmt(const char* f, double v) {
   return b;
 }
 
+// the assist of the last row of a train.csv (its last column), `fallback` without one
+double LastAssist(const std::string& csv_path, double fallback) {
+  std::ifstream in(csv_path);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  const std::size_t comma = last.rfind(',');
+  if (comma == std::string::npos || last.starts_with("iteration")) return fallback;
+  try {
+    return std::stod(last.substr(comma + 1));
+  } catch (const std::exception&) {
+    return fallback;
+  }
+}
+
 }  // namespace
 
 int Train(const std::vector<std::string>& argv) {
-  const Args args(argv, {"stage", "resume", "steps", "out", "init", "seed", "batch", "workers"}, {});
+  const Args args(argv, {"stage", "resume", "steps", "out", "init", "seed", "batch", "workers", "assist-adaptive"}, {});
   if (!args.Has("stage")) throw UsageError("--stage N (1-4) is required");
   const int stage_number = static_cast<int>(args.Integer("stage", 1, 1, 4));
   const StageConfig stage = Stage(stage_number);
@@ -61,6 +81,8 @@ int Train(const std::vector<std::string>& argv) {
     return stage.assist_from + (stage.assist_to - stage.assist_from) * done;
   };
   env_config.assist_strength = [assist] { return assist->load(); };
+  const std::optional<double> adaptive =
+      args.Has("assist-adaptive") ? std::optional<double>(args.Number("assist-adaptive", 0.2, 0.0, 1.0)) : std::nullopt;
   const auto factory = [gait, env_config](int) -> std::unique_ptr<Environment> {
     return std::make_unique<ExoEnvironment>(env_config, gait);
   };
@@ -110,8 +132,9 @@ int Train(const std::vector<std::string>& argv) {
   std::cout << "stage " << stage_number << ": weights h " << stage.w_h << " f " << stage.w_f << " b "
             << stage.w_b << " s " << stage.w_s << ", gamma " << stage.gamma << ", friction "
             << stage.friction << "; until " << max_steps << " steps; out " << out << std::endl;
+  if (adaptive) assist->store(args.Has("resume") ? LastAssist(csv_path, *adaptive) : *adaptive);
   while (trainer->total_steps() < max_steps && !g_interrupted.load()) {
-    assist->store(assist_at(trainer->total_steps()));
+    if (!adaptive) assist->store(assist_at(trainer->total_steps()));
     const IterationStats s = trainer->Iterate();
     const double eta = s.steps_per_second > 0 ? (max_steps - s.total_steps) / s.steps_per_second : 0;
     std::cout << "it " << trainer->iteration() << " steps " << s.total_steps << " return "
@@ -125,6 +148,13 @@ int Train(const std::vector<std::string>& argv) {
         << ',' << s.value_loss << ',' << s.step_accepted << ',' << s.steps_per_second << ','
         << s.seconds << ',' << assist->load() << '\n';
     csv.flush();
+    if (adaptive) {
+      const double limit = trainer->config().max_episode_steps, len = s.mean_episode_length;
+      double next = assist->load();
+      if (len >= 0.6 * limit) next -= 0.005;
+      if (len < 0.3 * limit) next += 0.005;
+      assist->store(std::clamp(next, 0.0, *adaptive));
+    }
     if (trainer->iteration() % kSaveInterval == 0) save();
   }
   save();

@@ -91,6 +91,8 @@ class CliTest : public QObject {
     QTest::newRow("compliance check too late")
         << QStringList{"evaluate", "--controller", "position", "--compliance-at", "9"}
         << QStringList{"--compliance-at", "9"};
+    QTest::newRow("assist above 1") << QStringList{"evaluate", "--controller", "position", "--assist", "2"}
+                                    << QStringList{"--assist", "2"};
     QTest::newRow("unknown command") << QStringList{"fly"} << QStringList{"fly"};
     QTest::newRow("no command") << QStringList{} << QStringList{"usage"};
   }

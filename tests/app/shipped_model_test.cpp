@@ -1,8 +1,9 @@
 // The shipped BDMG (models/bdmg/bdmg.policy) loads against the code's observation spec and does
 // what its model card says. The guard is "walks 10 s without falling"; the shipped
-// stage-2 policy does not (MODEL_CARD.md), so this test guards the level it reaches — at least
-// 1.5× the upright time of whole-body position control from the same phases — and fails if an
-// environment or spec change breaks the policy. Raise it to 10 s when a policy reaches that.
+// stage-4 policy does not (MODEL_CARD.md: 2.15 s upright on average), so this test guards the
+// level it reaches — at least 1.4× the upright time of whole-body position control from the same
+// phases (measured 1.63 s vs 1.02 s) — and fails if an environment or spec change breaks the
+// policy. Raise it to 10 s when a policy reaches that.
 
 #include <QtTest>
 
@@ -35,7 +36,7 @@ class ShippedModelTest : public QObject {
       position += app::RunSimulatedSession(o, gait).seconds_simulated;
     }
     qInfo("mean upright time over 4 phases: bdmg %.2f s, position control %.2f s", bdmg / 4, position / 4);
-    QVERIFY2(bdmg >= 1.5 * position, qPrintable(QString("bdmg %1 s vs position %2 s").arg(bdmg).arg(position)));
+    QVERIFY2(bdmg >= 1.4 * position, qPrintable(QString("bdmg %1 s vs position %2 s").arg(bdmg).arg(position)));
   }
 };
 

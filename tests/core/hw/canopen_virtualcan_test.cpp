@@ -200,23 +200,22 @@ class CanopenVirtualcanTest : public QObject {
       QVERIFY2(extreme[j] / a[j] > 0.9,
                qPrintable(QString("joint %1 reached %2").arg(j).arg(extreme[j])));
     }
-    // hold the last set-point: the drives settle on it
-    const JointActuals held = rig.master.LatestActuals();
+    // hold the last set-point: the drives echo it (under load the echo of the last PDO may
+    // still be on its way when the loop ends) and settle on it
+    const auto last_set_point = [&](std::size_t j) { return a[j] * 0.5 * (1 - std::cos(M_PI * 2.98)); };
     const auto settled = WaitFor(
         [&] {
           const JointActuals s = rig.master.LatestActuals();
           for (std::size_t j = 0; j < kExoJointCount; ++j) {
-            if (std::abs(s.drive[j].position_rad - s.drive[j].target_rad) > 2e-3) {
+            if (std::abs(s.drive[j].target_rad - last_set_point(j)) > 1e-3 ||
+                std::abs(s.drive[j].position_rad - s.drive[j].target_rad) > 2e-3) {
               return false;
             }
           }
           return true;
         },
         2s);
-    QVERIFY(settled);
-    for (std::size_t j = 0; j < kExoJointCount; ++j) {
-      QVERIFY(std::abs(held.drive[j].target_rad - a[j] * 0.5 * (1 - std::cos(M_PI * 2.98))) < 1e-3);
-    }
+    QVERIFY2(settled, "the drives did not echo and settle on the last set-point within 2 s");
     QCOMPARE(rig.master.LatestActuals().AnyFlags() & ~uint32_t(kDriveNotEnabled), 0u);
   }
 

@@ -1,5 +1,6 @@
 #include "ui/report/report_pdf.h"
 
+#include <QCoreApplication>
 #include <QFontMetricsF>
 #include <QPageLayout>
 #include <QPageSize>
@@ -35,8 +36,10 @@ QString Fmt(const Stat& s, int decimals) {
 }
 
 QString JointTitle(std::size_t e) {
-  static const char* names[] = {"Right hip", "Left hip", "Right knee", "Left knee"};
-  return QString::fromLatin1(names[e]);
+  static const char* names[] = {
+      QT_TRANSLATE_NOOP("ReportPdf", "Right hip"), QT_TRANSLATE_NOOP("ReportPdf", "Left hip"),
+      QT_TRANSLATE_NOOP("ReportPdf", "Right knee"), QT_TRANSLATE_NOOP("ReportPdf", "Left knee")};
+  return QCoreApplication::translate("ReportPdf", names[e]);
 }
 
 // page cursor: headings, wrapped text and tables flow down the page
@@ -91,24 +94,28 @@ QStringList ControllerHeader(const TrialComparison& c, const QString& first) {
 void SummaryPage(Page& pg, const TrialComparison& c, const ReportInfo& info) {
   pg.heading(Q(info.title), 1.6);
   std::set<std::string> patients, protocols;
+  const std::string none = QCoreApplication::translate("ReportPdf", "(none)").toStdString();
   for (const TrialResult& t : c.trials) {
-    patients.insert(t.patient.empty() ? "(none)" : t.patient);
-    protocols.insert(t.protocol.empty() ? "(none)" : t.protocol);
+    patients.insert(t.patient.empty() ? none : t.patient);
+    protocols.insert(t.protocol.empty() ? none : t.protocol);
   }
   auto join = [](const std::set<std::string>& s) {
     QStringList l;
     for (const auto& x : s) l << Q(x);
     return l.join(", ");
   };
-  pg.text(QStringLiteral("Database: %1    Generated: %2").arg(Q(info.database), Q(info.generated_at)));
-  pg.text(QStringLiteral("Patient(s): %1    Protocol(s): %2    Trials: %3")
-              .arg(join(patients), join(protocols))
-              .arg(c.trials.size()));
+  pg.text(QCoreApplication::translate("ReportPdf", "Database: %1    Generated: %2")
+              .arg(Q(info.database), Q(info.generated_at)));
+  pg.text(
+      QCoreApplication::translate("ReportPdf", "Patient(s): %1    Protocol(s): %2    Trials: %3")
+          .arg(join(patients), join(protocols))
+          .arg(c.trials.size()));
   QStringList per;
   for (const ControllerSummary& s : c.controllers) {
     QStringList ids;
     for (int64_t id : s.sessions) ids << QString::number(id);
-    per << QStringLiteral("%1: sessions %2").arg(Q(s.controller), ids.join(", "));
+    per << QCoreApplication::translate("ReportPdf", "%1: sessions %2")
+               .arg(Q(s.controller), ids.join(", "));
   }
   pg.text(per.join(QStringLiteral("; ")));
   int falls = 0;
@@ -120,8 +127,10 @@ void SummaryPage(Page& pg, const TrialComparison& c, const ReportInfo& info) {
     }
   }
   if (falls > 0) {
-    pg.text(QStringLiteral("%1 of %2 trials ended with a fall (after %3 s on average); their "
-                           "metrics cover the samples up to the fall.")
+    pg.text(QCoreApplication::translate(
+                "ReportPdf",
+                "%1 of %2 trials ended with a fall (after %3 s on average); their "
+                "metrics cover the samples up to the fall.")
                 .arg(falls)
                 .arg(c.trials.size())
                 .arg(fall_time / falls, 0, 'f', 2),
@@ -130,63 +139,83 @@ void SummaryPage(Page& pg, const TrialComparison& c, const ReportInfo& info) {
   pg.skip(6);
 
   const std::size_t n = c.controllers.size();
-  pg.heading(QStringLiteral("Balance: proportion of ZMP samples in the support domain (Table 11 layout, %)"), 1.05);
+  pg.heading(QCoreApplication::translate(
+                 "ReportPdf",
+                 "Balance: proportion of ZMP samples in the support domain (Table 11 layout, %)"),
+             1.05);
   std::vector<QStringList> rows;
   for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
-    QStringList r{QStringLiteral("%1 % support domain").arg(kSupportLevels[k])};
+    QStringList r{
+        QCoreApplication::translate("ReportPdf", "%1 % support domain").arg(kSupportLevels[k])};
     for (const ControllerSummary& s : c.controllers) r << Fmt(s.support_pct[k], 1);
     rows.push_back(r);
   }
   pg.table(Columns(170, std::min(130.0, (pg.width() - 170) / std::max<std::size_t>(n, 1)), n),
-           ControllerHeader(c, QStringLiteral("Support domain")), rows);
-  pg.text(QStringLiteral("Mean ± sample sd over trials. A sample counts in the k % domain when its "
-                         "cart-table ZMP lies inside the support polygon scaled by k/100 about its "
-                         "centroid; samples without foot contact count as outside."),
+           ControllerHeader(c, QCoreApplication::translate("ReportPdf", "Support domain")), rows);
+  pg.text(QCoreApplication::translate(
+              "ReportPdf",
+              "Mean ± sample sd over trials. A sample counts in the k % domain when its "
+              "cart-table ZMP lies inside the support polygon scaled by k/100 about its "
+              "centroid; samples without foot contact count as outside."),
           QColor(70, 70, 70));
   rows.clear();
   for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
-    QStringList r{QStringLiteral("%1 % support domain").arg(kSupportLevels[k])};
+    QStringList r{
+        QCoreApplication::translate("ReportPdf", "%1 % support domain").arg(kSupportLevels[k])};
     for (const PaperColumn& col : kPaperTable11) r << QString::number(col.pct[k], 'f', 1);
     rows.push_back(r);
   }
-  pg.heading(QStringLiteral("For reference: the paper's Table 11 (hardware, Test 2, %)"), 1.0);
-  pg.table({170, 110, 110, 110}, {QStringLiteral("Support domain"), QStringLiteral("position"),
-                                   QStringLiteral("admittance"), QStringLiteral("optimal")},
+  pg.heading(QCoreApplication::translate(
+                 "ReportPdf", "For reference: the paper's Table 11 (hardware, Test 2, %)"),
+             1.0);
+  pg.table({170, 110, 110, 110},
+           {QCoreApplication::translate("ReportPdf", "Support domain"), QStringLiteral("position"),
+            QStringLiteral("admittance"), QStringLiteral("optimal")},
            rows);
 
-  pg.heading(QStringLiteral("Sessions per controller"), 1.05);
+  pg.heading(QCoreApplication::translate("ReportPdf", "Sessions per controller"), 1.05);
   rows.clear();
   auto add = [&](const QString& label, auto get) {
     QStringList r{label};
     for (const ControllerSummary& s : c.controllers) r << get(s);
     rows.push_back(r);
   };
-  add(QStringLiteral("trials (falls)"), [](const ControllerSummary& s) {
+  add(QCoreApplication::translate("ReportPdf", "trials (falls)"), [](const ControllerSummary& s) {
     return QStringLiteral("%1 (%2)").arg(s.sessions.size()).arg(s.falls);
   });
-  add(QStringLiteral("duration, s"), [](const ControllerSummary& s) { return Fmt(s.duration_s, 2); });
-  add(QStringLiteral("distance, m"), [](const ControllerSummary& s) { return Fmt(s.distance_m, 2); });
-  add(QStringLiteral("time with b = 0, %"), [](const ControllerSummary& s) { return Fmt(s.imbalance_pct, 1); });
-  add(QStringLiteral("peak |F| of the trial, N"),
+  add(QCoreApplication::translate("ReportPdf", "duration, s"),
+      [](const ControllerSummary& s) { return Fmt(s.duration_s, 2); });
+  add(QCoreApplication::translate("ReportPdf", "distance, m"),
+      [](const ControllerSummary& s) { return Fmt(s.distance_m, 2); });
+  add(QCoreApplication::translate("ReportPdf", "time with b = 0, %"),
+      [](const ControllerSummary& s) { return Fmt(s.imbalance_pct, 1); });
+  add(QCoreApplication::translate("ReportPdf", "peak |F| of the trial, N"),
       [](const ControllerSummary& s) { return Fmt(s.session_peak_force_n, 1); });
   pg.table(Columns(170, std::min(130.0, (pg.width() - 170) / std::max<std::size_t>(n, 1)), n),
            ControllerHeader(c, QString()), rows);
 
-  pg.heading(QStringLiteral("Trials"), 1.05);
+  pg.heading(QCoreApplication::translate("ReportPdf", "Trials"), 1.05);
   rows.clear();
   for (const TrialResult& t : c.trials) {
     const SessionMetrics& m = t.metrics;
-    rows.push_back({QString::number(t.session_id), Q(t.controller), Q(t.protocol),
-                    QString::number(t.body_weight_support_pct, 'f', 0), QString::number(t.seed),
-                    Q(t.status) + (t.fell ? QStringLiteral(", fell") : QString()),
-                    QString::number(m.duration_s, 'f', 2), QString::number(m.support_pct[4], 'f', 1),
-                    QString::number(m.peak_force_n, 'f', 1)});
+    rows.push_back(
+        {QString::number(t.session_id), Q(t.controller), Q(t.protocol),
+         QString::number(t.body_weight_support_pct, 'f', 0), QString::number(t.seed),
+         Q(t.status) + (t.fell ? QCoreApplication::translate("ReportPdf", ", fell") : QString()),
+         QString::number(m.duration_s, 'f', 2), QString::number(m.support_pct[4], 'f', 1),
+         QString::number(m.peak_force_n, 'f', 1)});
     if (pg.y() > pg.height() - 40) break;
   }
   pg.table({55, 80, 90, 50, 60, 130, 65, 70, 70},
-           {QStringLiteral("session"), QStringLiteral("controller"), QStringLiteral("protocol"),
-            QStringLiteral("BWS %"), QStringLiteral("seed"), QStringLiteral("status"),
-            QStringLiteral("length s"), QStringLiteral("in 100 %"), QStringLiteral("peak N")},
+           {QCoreApplication::translate("ReportPdf", "session"),
+            QCoreApplication::translate("ReportPdf", "controller"),
+            QCoreApplication::translate("ReportPdf", "protocol"),
+            QCoreApplication::translate("ReportPdf", "BWS %"),
+            QCoreApplication::translate("ReportPdf", "seed"),
+            QCoreApplication::translate("ReportPdf", "status"),
+            QCoreApplication::translate("ReportPdf", "length s"),
+            QCoreApplication::translate("ReportPdf", "in 100 %"),
+            QCoreApplication::translate("ReportPdf", "peak N")},
            rows);
 }
 
@@ -194,11 +223,16 @@ void MetricsPage(Page& pg, const TrialComparison& c) {
   const std::size_t n = c.controllers.size();
   const std::vector<double> widths =
       Columns(190, std::min(130.0, (pg.width() - 190) / std::max<std::size_t>(n, 1)), n);
-  pg.heading(QStringLiteral("Physiological performance: DTW of q against the reference (rad)"), 1.05);
-  pg.text(QStringLiteral("Windows: ") + Q(dtwWindowText(c)) +
-              QStringLiteral(". The distance grows with the number of samples: compare trials of "
-                             "equal length, or the per-sample values. Trials that ended before the "
-                             "span's end are left out of the span DTW (n says how many count)."),
+  pg.heading(QCoreApplication::translate(
+                 "ReportPdf", "Physiological performance: DTW of q against the reference (rad)"),
+             1.05);
+  // one sentence for the translator; the window description is shared with the CSV (data)
+  pg.text(QCoreApplication::translate(
+              "ReportPdf",
+              "Windows: %1. The distance grows with the number of samples: compare trials of "
+              "equal length, or the per-sample values. Trials that ended before the "
+              "span's end are left out of the span DTW (n says how many count).")
+              .arg(Q(dtwWindowText(c))),
           QColor(70, 70, 70));
   auto joint_rows = [&](auto get, int decimals) {
     std::vector<QStringList> rows;
@@ -206,55 +240,73 @@ void MetricsPage(Page& pg, const TrialComparison& c) {
       QStringList r{JointTitle(e)};
       for (const ControllerSummary& s : c.controllers) {
         const Stat st = get(s, e);
-        r << Fmt(st, decimals) + (st.n != static_cast<int>(s.sessions.size())
-                                      ? QStringLiteral(" (n=%1)").arg(st.n)
-                                      : QString());
+        r << Fmt(st, decimals) +
+                 (st.n != static_cast<int>(s.sessions.size())
+                      ? QCoreApplication::translate("ReportPdf", " (n=%1)").arg(st.n)
+                      : QString());
       }
       rows.push_back(r);
     }
     return rows;
   };
   if (c.options.dtw_span) {
-    pg.heading(QStringLiteral("DTW over %1–%2 s (paper, left hip: position 0.6148, optimal 3.26895, "
-                              "admittance 6.197)")
+    pg.heading(QCoreApplication::translate(
+                   "ReportPdf",
+                   "DTW over %1–%2 s (paper, left hip: position 0.6148, optimal 3.26895, "
+                   "admittance 6.197)")
                    .arg(c.options.dtw_span->t0_s)
                    .arg(c.options.dtw_span->t1_s),
                0.95);
-    pg.table(widths, ControllerHeader(c, QStringLiteral("Joint")),
-             joint_rows([](const ControllerSummary& s, std::size_t e) { return s.dtw_span_rad[e]; }, 3));
+    pg.table(
+        widths, ControllerHeader(c, QCoreApplication::translate("ReportPdf", "Joint")),
+        joint_rows([](const ControllerSummary& s, std::size_t e) { return s.dtw_span_rad[e]; }, 3));
   }
-  pg.heading(QStringLiteral("DTW over the whole session"), 0.95);
-  pg.table(widths, ControllerHeader(c, QStringLiteral("Joint")),
+  pg.heading(QCoreApplication::translate("ReportPdf", "DTW over the whole session"), 0.95);
+  pg.table(widths, ControllerHeader(c, QCoreApplication::translate("ReportPdf", "Joint")),
            joint_rows([](const ControllerSummary& s, std::size_t e) { return s.dtw_rad[e]; }, 2));
-  pg.heading(QStringLiteral("DTW over the whole session per sample"), 0.95);
-  pg.table(widths, ControllerHeader(c, QStringLiteral("Joint")),
-           joint_rows([](const ControllerSummary& s, std::size_t e) { return s.dtw_per_sample_rad[e]; }, 4));
-  pg.heading(QStringLiteral("Tracking error: mean |q − q̂| (rad; paper: right hip 0.0995, left hip "
-                            "0.106, right knee 0.1552, left knee 0.1506)"),
+  pg.heading(QCoreApplication::translate("ReportPdf", "DTW over the whole session per sample"),
              0.95);
-  pg.table(widths, ControllerHeader(c, QStringLiteral("Joint")),
-           joint_rows([](const ControllerSummary& s, std::size_t e) { return s.tracking_error_rad[e]; }, 4));
+  pg.table(
+      widths, ControllerHeader(c, QCoreApplication::translate("ReportPdf", "Joint")),
+      joint_rows([](const ControllerSummary& s, std::size_t e) { return s.dtw_per_sample_rad[e]; },
+                 4));
+  pg.heading(QCoreApplication::translate(
+                 "ReportPdf",
+                 "Tracking error: mean |q − q̂| (rad; paper: right hip 0.0995, left hip "
+                 "0.106, right knee 0.1552, left knee 0.1506)"),
+             0.95);
+  pg.table(
+      widths, ControllerHeader(c, QCoreApplication::translate("ReportPdf", "Joint")),
+      joint_rows([](const ControllerSummary& s, std::size_t e) { return s.tracking_error_rad[e]; },
+                 4));
 
-  pg.heading(QStringLiteral("Compliance: force response after each perturbation"), 1.05);
+  pg.heading(QCoreApplication::translate("ReportPdf",
+                                         "Compliance: force response after each perturbation"),
+             1.05);
   std::vector<QStringList> rows;
   auto add = [&](const QString& label, auto get) {
     QStringList r{label};
     for (const ControllerSummary& s : c.controllers) r << get(s);
     rows.push_back(r);
   };
-  add(QStringLiteral("episodes (settled)"), [](const ControllerSummary& s) {
-    return QStringLiteral("%1 (%2)").arg(s.episodes).arg(s.settled_episodes);
-  });
-  add(QStringLiteral("peak |F|, N"), [](const ControllerSummary& s) { return Fmt(s.response_peak_n, 1); });
-  add(QStringLiteral("time to |F| < %1 N, s").arg(c.options.force.threshold_n),
+  add(QCoreApplication::translate("ReportPdf", "episodes (settled)"),
+      [](const ControllerSummary& s) {
+        return QStringLiteral("%1 (%2)").arg(s.episodes).arg(s.settled_episodes);
+      });
+  add(QCoreApplication::translate("ReportPdf", "peak |F|, N"),
+      [](const ControllerSummary& s) { return Fmt(s.response_peak_n, 1); });
+  add(QCoreApplication::translate("ReportPdf", "time to |F| < %1 N, s")
+          .arg(c.options.force.threshold_n),
       [](const ControllerSummary& s) { return Fmt(s.response_settle_s, 2); });
-  add(QStringLiteral("impulse ∫|F| dt, N s"),
+  add(QCoreApplication::translate("ReportPdf", "impulse ∫|F| dt, N s"),
       [](const ControllerSummary& s) { return Fmt(s.response_impulse_ns, 1); });
   pg.table(widths, ControllerHeader(c, QString()), rows);
-  pg.text(QStringLiteral("Pooled over every perturbation episode of the controller's trials. An "
-                         "episode starts with the perturbation and settles when no perturbation "
-                         "acts and |F| < %1 N; episodes cut by a fall or the session end are "
-                         "unsettled and have no settle time.")
+  pg.text(QCoreApplication::translate(
+              "ReportPdf",
+              "Pooled over every perturbation episode of the controller's trials. An "
+              "episode starts with the perturbation and settles when no perturbation "
+              "acts and |F| < %1 N; episodes cut by a fall or the session end are "
+              "unsettled and have no settle time.")
               .arg(c.options.force.threshold_n),
           QColor(70, 70, 70));
 }
@@ -270,24 +322,28 @@ PlotSeries Series(const TrialResult& t, const QString& label, const QColor& colo
 }
 
 QString TrialLabel(const TrialResult& t) {
-  return QStringLiteral("%1 (session %2%3)")
+  return QCoreApplication::translate("ReportPdf", "%1 (session %2%3)")
       .arg(Q(t.controller))
       .arg(t.session_id)
-      .arg(t.fell ? QStringLiteral(", fell") : QString());
+      .arg(t.fell ? QCoreApplication::translate("ReportPdf", ", fell") : QString());
 }
 
 void AnglesPage(QPainter& p, Page& pg, const TrialComparison& c) {
-  pg.heading(QStringLiteral("Hip and knee flexion against the reference (one trial per controller)"), 1.05);
+  pg.heading(
+      QCoreApplication::translate(
+          "ReportPdf", "Hip and knee flexion against the reference (one trial per controller)"),
+      1.05);
   const double top = pg.y(), w = pg.width() / 2, h = (pg.height() - top) / 2;
   const TrialResult* first = c.plotTrial(c.controllers.front().controller);
   for (std::size_t e = 0; e < kExoJointCount; ++e) {
     const auto joint = static_cast<ExoJoint>(e);
     PlotSpec spec;
     spec.title = JointTitle(e);
-    spec.x_label = QStringLiteral("time, s");
-    spec.y_label = QStringLiteral("flexion, rad");
-    PlotSeries ref = Series(*first, QStringLiteral("reference"), Qt::black,
-                            [&](const Sample& x) { return ClinicalFlexion(joint, x.q_ref[e]); });
+    spec.x_label = QCoreApplication::translate("ReportPdf", "time, s");
+    spec.y_label = QCoreApplication::translate("ReportPdf", "flexion, rad");
+    PlotSeries ref =
+        Series(*first, QCoreApplication::translate("ReportPdf", "reference"), Qt::black,
+               [&](const Sample& x) { return ClinicalFlexion(joint, x.q_ref[e]); });
     ref.style = Qt::DashLine;
     spec.series.push_back(ref);
     for (std::size_t i = 0; i < c.controllers.size(); ++i) {
@@ -301,18 +357,24 @@ void AnglesPage(QPainter& p, Page& pg, const TrialComparison& c) {
 }
 
 void ForcePage(QPainter& p, Page& pg, const TrialComparison& c) {
-  pg.heading(QStringLiteral("Interaction force |F| (one trial per controller)"), 1.05);
+  pg.heading(
+      QCoreApplication::translate("ReportPdf", "Interaction force |F| (one trial per controller)"),
+      1.05);
   const double top = pg.y(), h = (pg.height() - top) / 2;
   PlotSpec whole, aligned;
-  whole.title = QStringLiteral("Whole trial");
-  aligned.title = QStringLiteral("Aligned on the first perturbation (Figure 14)");
-  whole.x_label = QStringLiteral("time, s");
-  aligned.x_label = QStringLiteral("time since the perturbation started, s");
-  whole.y_label = aligned.y_label = QStringLiteral("|F|, N");
-  const PlotLine safety{180, QStringLiteral("safety threshold 180 N"), QColor(200, 0, 0), Qt::DashLine};
-  const PlotLine fmin{c.options.force.threshold_n,
-                      QStringLiteral("f_min %1 N").arg(c.options.force.threshold_n),
-                      QColor(90, 90, 90), Qt::DotLine};
+  whole.title = QCoreApplication::translate("ReportPdf", "Whole trial");
+  aligned.title =
+      QCoreApplication::translate("ReportPdf", "Aligned on the first perturbation (Figure 14)");
+  whole.x_label = QCoreApplication::translate("ReportPdf", "time, s");
+  aligned.x_label =
+      QCoreApplication::translate("ReportPdf", "time since the perturbation started, s");
+  whole.y_label = aligned.y_label = QCoreApplication::translate("ReportPdf", "|F|, N");
+  const PlotLine safety{180, QCoreApplication::translate("ReportPdf", "safety threshold 180 N"),
+                        QColor(200, 0, 0), Qt::DashLine};
+  const PlotLine fmin{
+      c.options.force.threshold_n,
+      QCoreApplication::translate("ReportPdf", "f_min %1 N").arg(c.options.force.threshold_n),
+      QColor(90, 90, 90), Qt::DotLine};
   whole.lines = aligned.lines = {safety, fmin};
   double peak = 0;
   for (std::size_t i = 0; i < c.controllers.size(); ++i) {
@@ -340,7 +402,8 @@ void ForcePage(QPainter& p, Page& pg, const TrialComparison& c) {
   bool any_perturbation = false;
   for (const PlotSeries& s : aligned.series) any_perturbation |= !s.points.empty();
   if (!any_perturbation) {
-    aligned.title += QStringLiteral(" — no perturbation acted before these trials ended");
+    aligned.title += QCoreApplication::translate(
+        "ReportPdf", " — no perturbation acted before these trials ended");
   }
   // the whole trial on the safety threshold's scale; the aligned view scaled to the forces
   const double ymax = std::max(peak, 20.0) * 1.1;
@@ -354,11 +417,15 @@ void ForcePage(QPainter& p, Page& pg, const TrialComparison& c) {
 }
 
 void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
-  pg.heading(QStringLiteral("ZMP and the support-polygon centre, seen from above"), 1.05);
-  pg.text(QStringLiteral("Left: world x (forward) and y (left) of the cart-table ZMP (line) and of the "
-                         "support-polygon centroid (grey dots). Right: the ZMP relative to the "
-                         "centroid, equal scales; coloured when inside the polygon (b = 1), grey "
-                         "outside."),
+  pg.heading(QCoreApplication::translate("ReportPdf",
+                                         "ZMP and the support-polygon centre, seen from above"),
+             1.05);
+  pg.text(QCoreApplication::translate(
+              "ReportPdf",
+              "Left: world x (forward) and y (left) of the cart-table ZMP (line) and of the "
+              "support-polygon centroid (grey dots). Right: the ZMP relative to the "
+              "centroid, equal scales; coloured when inside the polygon (b = 1), grey "
+              "outside."),
           QColor(70, 70, 70));
   const std::size_t n = c.controllers.size();
   const double top = pg.y(), h = (pg.height() - top) / static_cast<double>(std::max<std::size_t>(n, 2));
@@ -367,18 +434,18 @@ void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
     const QColor colour = controllerColour(t->controller, static_cast<int>(i));
     PlotSpec world, rel;
     world.title = TrialLabel(*t);
-    world.x_label = QStringLiteral("x, m");
-    world.y_label = QStringLiteral("y, m");
+    world.x_label = QCoreApplication::translate("ReportPdf", "x, m");
+    world.y_label = QCoreApplication::translate("ReportPdf", "y, m");
     PlotSeries centre, zmp, inside, outside;
-    centre.label = QStringLiteral("support centre");
+    centre.label = QCoreApplication::translate("ReportPdf", "support centre");
     centre.colour = QColor(110, 110, 110);
     centre.dots = true;
-    zmp.label = QStringLiteral("ZMP");
+    zmp.label = QCoreApplication::translate("ReportPdf", "ZMP");
     zmp.colour = colour;
-    inside.label = QStringLiteral("ZMP − centre, inside");
+    inside.label = QCoreApplication::translate("ReportPdf", "ZMP − centre, inside");
     inside.colour = colour;
     inside.dots = true;
-    outside.label = QStringLiteral("outside");
+    outside.label = QCoreApplication::translate("ReportPdf", "outside");
     outside.colour = QColor(170, 170, 170);
     outside.dots = true;
     for (const Sample& x : t->samples) {
@@ -390,9 +457,9 @@ void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
       (x.inside() ? inside : outside).points.push_back(d);
     }
     world.series = {centre, zmp};
-    rel.title = QStringLiteral("ZMP relative to the centre");
-    rel.x_label = QStringLiteral("Δx, m");
-    rel.y_label = QStringLiteral("Δy, m");
+    rel.title = QCoreApplication::translate("ReportPdf", "ZMP relative to the centre");
+    rel.x_label = QCoreApplication::translate("ReportPdf", "Δx, m");
+    rel.y_label = QCoreApplication::translate("ReportPdf", "Δy, m");
     rel.series = {outside, inside};
     rel.equal_aspect = true;
     rel.range = QRectF(-0.3, -0.3, 0.6, 0.6);
@@ -403,15 +470,18 @@ void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
 }
 
 void GaugePage(QPainter& p, Page& pg, const TrialComparison& c) {
-  pg.heading(QStringLiteral("Support-domain gauge over time"), 1.05);
-  pg.text(QStringLiteral("The smallest k/100 whose scaled polygon holds the ZMP (≤ 1: inside the "
-                         "polygon; no contact: off the scale). The dotted lines are Table 11's "
-                         "levels 0.2 … 1.0."),
+  pg.heading(QCoreApplication::translate("ReportPdf", "Support-domain gauge over time"), 1.05);
+  pg.text(QCoreApplication::translate(
+              "ReportPdf",
+              "The smallest k/100 whose scaled polygon holds the ZMP (≤ 1: inside the "
+              "polygon; no contact: off the scale). The dotted lines are Table 11's "
+              "levels 0.2 … 1.0."),
           QColor(70, 70, 70));
   PlotSpec spec;
-  spec.title = QStringLiteral("ZMP support-domain gauge (one trial per controller)");
-  spec.x_label = QStringLiteral("time, s");
-  spec.y_label = QStringLiteral("gauge (k/100)");
+  spec.title = QCoreApplication::translate("ReportPdf",
+                                           "ZMP support-domain gauge (one trial per controller)");
+  spec.x_label = QCoreApplication::translate("ReportPdf", "time, s");
+  spec.y_label = QCoreApplication::translate("ReportPdf", "gauge (k/100)");
   for (int k : kSupportLevels) {
     spec.lines.push_back({k / 100.0, QStringLiteral("%1 %").arg(k), QColor(120, 120, 120), Qt::DotLine});
   }

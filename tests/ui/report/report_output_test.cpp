@@ -1,8 +1,11 @@
 // The trial report's outputs: the CSV (header, Table 11 rows with mean/sd/n per controller, the
-// other sections) and the PDF (a real file starting with %PDF, six pages, from QPdfWriter).
+// other sections) and the PDF (a real file starting with %PDF, six pages, from QPdfWriter), whose
+// visible text goes through the "ReportPdf" translation context.
 #include <QFile>
 #include <QGuiApplication>
+#include <QSet>
 #include <QTemporaryDir>
+#include <QTranslator>
 #include <QtTest>
 
 #include "tests/ui/report/report_samples.h"
@@ -22,6 +25,19 @@ exo::report::TrialComparison Example() {
   options.dtw_span = exo::TimeSpan{0.2, 0.8};
   return exo::report::compareTrials(std::move(in), options);
 }
+
+// answers every "ReportPdf" look-up with a marked text and records what was asked
+class RecordingTranslator : public QTranslator {
+ public:
+  bool isEmpty() const override { return false; }
+  QString translate(const char* context, const char* source, const char* = nullptr,
+                    int = -1) const override {
+    if (qstrcmp(context, "ReportPdf") != 0) return QString();
+    asked.insert(QString::fromUtf8(source));
+    return QStringLiteral("[tr] ") + QString::fromUtf8(source);
+  }
+  mutable QSet<QString> asked;
+};
 
 }  // namespace
 
@@ -81,6 +97,25 @@ class ReportOutputTest : public QObject {
     QVERIFY2(pdf.size() > 20000, qPrintable(QString::number(pdf.size())));
     QCOMPARE(pdf.count("/Type /Page\n") + pdf.count("/Type /Page\r") + pdf.count("/Type /Page "),
              qsizetype(6));
+  }
+
+  void pdfTextIsTranslatable() {
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    RecordingTranslator translator;
+    QVERIFY(QCoreApplication::installTranslator(&translator));
+    exo::report::ReportInfo info;
+    exo::report::writeComparisonPdf(Example(), info, dir.filePath("report.pdf"));
+    QCoreApplication::removeTranslator(&translator);
+    // headings, table headers, the joint table (QT_TRANSLATE_NOOP), plot titles, axes, legends
+    for (const char* s : {"Trials", "Support domain", "Joint", "Right hip", "Left knee",
+                          "%1 % support domain", "Whole trial", "time, s", "|F|, N", "reference",
+                          "%1 (session %2%3)", "Support-domain gauge over time"}) {
+      QVERIFY2(translator.asked.contains(QString::fromUtf8(s)), s);
+    }
+    // controller names are data, not text
+    QVERIFY(!translator.asked.contains("position"));
+    QVERIFY(!translator.asked.contains("admittance"));
   }
 
   void pdfRefusesAnUnwritablePath() {

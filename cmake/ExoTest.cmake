@@ -1,5 +1,8 @@
 # exo_add_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>] [TIMEOUT <s>])
-# One QtTest executable per test file, registered with CTest; runs offscreen.
+# One QtTest executable per test file, registered with CTest; runs offscreen, with EXO_TEST_TMP
+# the test tree's scratch folder (made here: a test's QTemporaryDir inside a missing folder is
+# invalid, and which test happened to create it first used to decide whether a fresh build passed).
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
 function(exo_add_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})

@@ -205,7 +205,9 @@ void ExoSimulation::ApplyAssist() {
   const mjData* d = data_.get();
   const TrainingAssist& a = config_.assist;
   const Eigen::Quaterniond q(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
-  const Eigen::AngleAxisd error(reference_.root_quat * q.conjugate());
+  Eigen::Quaterniond e = reference_.root_quat * q.conjugate();
+  if (e.w() < 0) e.coeffs() *= -1;  // the shorter way round (angle ≤ π)
+  const Eigen::AngleAxisd error(e);
   const Eigen::Vector3d omega = q * Eigen::Vector3d(d->qvel + 3);  // body → world
   const Eigen::Vector3d torque = a.strength * (a.orientation_nm_per_rad * error.angle() * error.axis() -
                                                a.angular_damping_nms * (omega - reference_.root_angvel));

@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <optional>
 
 #include <QtGui/QGuiApplication>
 
@@ -81,8 +80,8 @@ int Train(const std::vector<std::string>& argv) {
     return stage.assist_from + (stage.assist_to - stage.assist_from) * done;
   };
   env_config.assist_strength = [assist] { return assist->load(); };
-  const std::optional<double> adaptive =
-      args.Has("assist-adaptive") ? std::optional<double>(args.Number("assist-adaptive", 0.2, 0.0, 1.0)) : std::nullopt;
+  const bool adaptive = args.Has("assist-adaptive");
+  const double adaptive_start = adaptive ? args.Number("assist-adaptive", 0.2, 0.0, 1.0) : 0.0;
   const auto factory = [gait, env_config](int) -> std::unique_ptr<Environment> {
     return std::make_unique<ExoEnvironment>(env_config, gait);
   };
@@ -132,7 +131,7 @@ int Train(const std::vector<std::string>& argv) {
   std::cout << "stage " << stage_number << ": weights h " << stage.w_h << " f " << stage.w_f << " b "
             << stage.w_b << " s " << stage.w_s << ", gamma " << stage.gamma << ", friction "
             << stage.friction << "; until " << max_steps << " steps; out " << out << std::endl;
-  if (adaptive) assist->store(args.Has("resume") ? LastAssist(csv_path, *adaptive) : *adaptive);
+  if (adaptive) assist->store(args.Has("resume") ? LastAssist(csv_path, adaptive_start) : adaptive_start);
   while (trainer->total_steps() < max_steps && !g_interrupted.load()) {
     if (!adaptive) assist->store(assist_at(trainer->total_steps()));
     const IterationStats s = trainer->Iterate();
@@ -153,7 +152,7 @@ int Train(const std::vector<std::string>& argv) {
       double next = assist->load();
       if (len >= 0.6 * limit) next -= 0.005;
       if (len < 0.3 * limit) next += 0.005;
-      assist->store(std::clamp(next, 0.0, *adaptive));
+      assist->store(std::clamp(next, 0.0, adaptive_start));
     }
     if (trainer->iteration() % kSaveInterval == 0) save();
   }

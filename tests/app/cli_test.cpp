@@ -9,48 +9,23 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include "tests/app/cli_process.h"
+
 #include <cmath>
 
 namespace {
 
-struct Result {
-  int code = -1;
-  QString out, err;
-};
+using Result = exo::test::CliResult;
+using exo::test::Cli;
+using exo::test::Describe;
 
-Result Cli(const QStringList& args, int timeout_ms = 120000) {
-  QProcess p;
-  p.start(QStringLiteral(EXO_CLI), args);
-  if (!p.waitForStarted(10000)) return {-2, {}, "did not start: " + p.errorString()};
-  p.closeWriteChannel();  // stdin at EOF: nothing may wait for input
-  if (!p.waitForFinished(timeout_ms)) {
-    p.kill();
-    p.waitForFinished();
-    return {-3, {}, "timed out"};
-  }
-  Result r;
-  r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -4;
-  r.out = QString::fromUtf8(p.readAllStandardOutput());
-  r.err = QString::fromUtf8(p.readAllStandardError());
-  return r;
-}
-
-QString Describe(const Result& r) {
-  return QString("exit %1\nstdout: %2\nstderr: %3").arg(r.code).arg(r.out.left(2000), r.err.left(2000));
-}
+QString ScratchTemplate() { return exo::test::ScratchTemplate(QStringLiteral("cli-test")); }
 
 QString WriteFile(const QTemporaryDir& dir, const QString& name, const QByteArray& text) {
   const QString path = dir.filePath(name);
   QFile f(path);
   if (f.open(QIODevice::WriteOnly)) f.write(text);
   return path;
-}
-
-// a fresh directory under the test tree's scratch folder (CTest sets EXO_TEST_TMP)
-QString ScratchTemplate() {
-  const QString base = qEnvironmentVariable("EXO_TEST_TMP", QDir::tempPath());
-  QDir().mkpath(base);
-  return QDir(base).filePath("cli-test-XXXXXX");
 }
 
 bool IsNumber(const QJsonValue& v) { return v.isDouble() && std::isfinite(v.toDouble()); }

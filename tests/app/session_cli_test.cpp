@@ -12,6 +12,8 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include "tests/app/cli_process.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -22,37 +24,11 @@
 
 namespace {
 
-struct Result {
-  int code = -1;
-  QString out, err;
-};
+using Result = exo::test::CliResult;
+using exo::test::Cli;
+using exo::test::Describe;
 
-Result Cli(const QStringList& args, int timeout_ms = 120000) {
-  QProcess p;
-  p.start(QStringLiteral(EXO_CLI), args);
-  if (!p.waitForStarted(10000)) return {-2, {}, "did not start: " + p.errorString()};
-  p.closeWriteChannel();
-  if (!p.waitForFinished(timeout_ms)) {
-    p.kill();
-    p.waitForFinished();
-    return {-3, {}, "timed out"};
-  }
-  Result r;
-  r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -4;
-  r.out = QString::fromUtf8(p.readAllStandardOutput());
-  r.err = QString::fromUtf8(p.readAllStandardError());
-  return r;
-}
-
-QString Describe(const Result& r) {
-  return QString("exit %1\nstdout: %2\nstderr: %3").arg(r.code).arg(r.out.left(1500), r.err.left(1500));
-}
-
-QString ScratchTemplate() {
-  const QString base = qEnvironmentVariable("EXO_TEST_TMP", QDir::tempPath());
-  QDir().mkpath(base);
-  return QDir(base).filePath("session-cli-XXXXXX");
-}
+QString ScratchTemplate() { return exo::test::ScratchTemplate(QStringLiteral("session-cli")); }
 
 QString Protocol(const char* name) {
   return QStringLiteral(EXO_RESOURCE_DIR "/protocols/") + QString::fromLatin1(name);

@@ -11,6 +11,8 @@
 #include <numbers>
 #include <string>
 
+#include <benchmark/benchmark.h>
+
 #include "core/metrics/sample.h"
 #include "database/database.h"
 #include "database/records.h"
@@ -104,6 +106,24 @@ class ScratchFile {
 inline bool ReportFigure(bool ok, const std::string& what) {
   std::fprintf(stderr, "FIGURE %s: %s\n", ok ? "PASS" : "FAIL", what.c_str());
   return ok;
+}
+
+/// Set by a benchmark whose figure check failed; RunBenchmarks then exits non-zero.
+inline bool& AnyFigureFailed() {
+  static bool failed = false;
+  return failed;
+}
+
+/// The benchmark executables' main: runs the benchmarks named on the command line; 1 on an
+/// unknown argument or when any figure check failed, else 0.
+inline int RunBenchmarks(int* argc, char** argv) {
+  benchmark::Initialize(argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(*argc, argv)) {
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return AnyFigureFailed() ? 1 : 0;
 }
 
 }  // namespace exo::bench

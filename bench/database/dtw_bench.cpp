@@ -31,11 +31,6 @@
 namespace exo::bench {
 namespace {
 
-bool& AnyFigureFailed() {
-  static bool failed = false;
-  return failed;
-}
-
 double ThreadCpuMs() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
@@ -112,11 +107,5 @@ BENCHMARK(BM_Dtw)
 }  // namespace exo::bench
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
-    return 1;
-  }
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return exo::bench::AnyFigureFailed() ? 1 : 0;
+  return exo::bench::RunBenchmarks(&argc, argv);
 }

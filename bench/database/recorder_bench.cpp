@@ -59,11 +59,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kSessionRateHz = 1000;  // the simulated session's tick rate (time_s)
 
-bool& AnyFigureFailed() {
-  static bool failed = false;
-  return failed;
-}
-
 bool Check(bool ok, const std::string& what) {
   if (!ReportFigure(ok, what)) {
     AnyFigureFailed() = true;
@@ -337,11 +332,5 @@ BENCHMARK(BM_RecorderVsRawInserts)
 }  // namespace exo::bench
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
-    return 1;
-  }
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return exo::bench::AnyFigureFailed() ? 1 : 0;
+  return exo::bench::RunBenchmarks(&argc, argv);
 }

@@ -43,11 +43,6 @@ using Clock = std::chrono::steady_clock;
 constexpr int kSessions = 10;
 constexpr double kRateHz = 50;
 
-bool& AnyFigureFailed() {
-  static bool failed = false;
-  return failed;
-}
-
 double Seconds(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
 }
@@ -178,11 +173,5 @@ int main(int argc, char** argv) {
   char name[] = "report_bench";
   char* qt_argv[] = {name, nullptr};
   QGuiApplication app(qt_argc, qt_argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
-    return 1;
-  }
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return exo::bench::AnyFigureFailed() ? 1 : 0;
+  return exo::bench::RunBenchmarks(&argc, argv);
 }

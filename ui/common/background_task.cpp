@@ -139,4 +139,21 @@ void TaskRunner::finishJob(QThread* thread) {
   emit jobFinished();
 }
 
+void runTask(TaskRunner* tasks, const QString& title, TaskRunner::Work work, TaskRunner::Done done,
+             bool cancellable) {
+  if (tasks) {
+    tasks->run(title, std::move(work), std::move(done), cancellable);
+    return;
+  }
+  TaskOutcome outcome;
+  TaskControl control;
+  try {
+    work(control);
+  } catch (const std::exception& e) {
+    outcome.ok = false;
+    outcome.error = clinicianMessage(title, e);
+  }
+  done(outcome);
+}
+
 }  // namespace exo::ui

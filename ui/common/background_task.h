@@ -94,4 +94,10 @@ class TaskRunner : public QWidget {
   QTimer* poll_;
 };
 
+/// Runs `work` on `tasks`, or, without a runner (a screen built on its own, as in tests), here
+/// on the UI thread; `done` sees the outcome either way (a throw becomes !ok with the message
+/// for `title`). UI thread.
+void runTask(TaskRunner* tasks, const QString& title, TaskRunner::Work work, TaskRunner::Done done,
+             bool cancellable = true);
+
 }  // namespace exo::ui

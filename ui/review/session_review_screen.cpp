@@ -249,19 +249,7 @@ void SessionReviewScreen::openSession(int64_t id) {
     showLoaded(*loaded);
     emit sessionShown(id);
   };
-  if (context_.tasks) {
-    context_.tasks->run(tr("Reading session #%1").arg(id), work, done, false);
-  } else {
-    TaskOutcome outcome;
-    TaskControl control;
-    try {
-      work(control);
-    } catch (const std::exception& e) {
-      outcome.ok = false;
-      outcome.error = clinicianMessage(tr("Reading the session"), e);
-    }
-    done(outcome);
-  }
+  runTask(context_.tasks, tr("Reading session #%1").arg(id), work, done, /*cancellable=*/false);
 }
 
 void SessionReviewScreen::clearPlots() {

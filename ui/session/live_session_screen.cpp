@@ -431,13 +431,7 @@ void LiveSessionScreen::onLoopEnded() {
     *result = session->finish();
   };
   auto done = [this, result](const TaskOutcome&) { onStored(*result); };
-  if (context_.tasks) {
-    context_.tasks->run(tr("Saving the session"), work, done, /*cancellable=*/false);
-  } else {
-    TaskControl control;
-    work(control);
-    done(TaskOutcome{});
-  }
+  runTask(context_.tasks, tr("Saving the session"), work, done, /*cancellable=*/false);
 }
 
 void LiveSessionScreen::onStored(const SessionResult& result) {

@@ -358,19 +358,7 @@ bool NewSessionScreen::start() {
     }
     if (sink_) sink_(std::move(*session), r);
   };
-  if (context_.tasks) {
-    context_.tasks->run(tr("Starting the session"), work, done, /*cancellable=*/false);
-  } else {
-    TaskOutcome outcome;
-    TaskControl control;
-    try {
-      work(control);
-    } catch (const std::exception& e) {
-      outcome.ok = false;
-      outcome.error = clinicianMessage(tr("Starting the session"), e);
-    }
-    done(outcome);
-  }
+  runTask(context_.tasks, tr("Starting the session"), work, done, /*cancellable=*/false);
   return true;
 }
 

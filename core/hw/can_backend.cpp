@@ -350,11 +350,8 @@ void CanBackend::FillBalance(const JointActuals& a, const SensorActuals& sensors
   }
   s->inside = inside_;
   const bool right_loaded = load[0] > min_load;
-  if (right_loaded && !loaded_before_right_) {
-    ++touchdowns_;
-  }
-  loaded_before_right_ = right_loaded;
-  s->touchdowns = touchdowns_;
+  touchdowns_.Update(right_loaded, t);
+  s->touchdowns = touchdowns_.Count();
   s->fallen = false;  // not observable without an IMU
 
   // a cuff whose sequence counter stopped is silent: its last force must not stand

@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "core/control/backend.h"
+#include "core/control/touchdown_counter.h"
 #include "core/gait/reference_gait.h"
 #include "core/hw/can_bus.h"
 #include "core/hw/canopen_master.h"
@@ -160,8 +161,7 @@ class CanBackend final : public exo::Backend {
   double pelvis_x_ = 0, pelvis_z_ = 0, pelvis_vx_ = 0, last_t_ = 0;
   int stance_ = -1;  // 0 right, 1 left
   double stance_ankle_x_ = 0;
-  bool loaded_before_right_ = false;
-  int touchdowns_ = 0;
+  TouchdownCounter touchdowns_;
   bool inside_ = false;
   int disagree_ = 0;
   bool interaction_active_ = false;

@@ -140,8 +140,7 @@ void ExoSimulation::Reset(double phase) {
   scheduler_.Reset(protocol_seed_);
   fired_count_ = 0;
   fallen_ = false;
-  touchdowns_ = 0;
-  right_foot_loaded_ = true;
+  touchdowns_.Reset();
 }
 
 void ExoSimulation::SetProtocol(const Protocol& protocol, uint64_t seed) {
@@ -274,8 +273,7 @@ void ExoSimulation::UpdateFallAndTouchdown() {
     if (!geom_is_foot_[g]) fallen_ = true;
     if (m->geom_bodyid[g] == right_foot_body_) right_loaded = true;
   }
-  if (right_loaded && !right_foot_loaded_) ++touchdowns_;
-  right_foot_loaded_ = right_loaded;
+  touchdowns_.Update(right_loaded, time_);
   if (d->qpos[2] < config_.fall_height_m) fallen_ = true;
 }
 
@@ -338,7 +336,7 @@ void ExoSimulation::FillState(RobotState* s) const {
   s->force_leg = interaction_.Leg();
   s->perturbed = PushActive() || interaction_.Active();
   s->fallen = fallen_;
-  s->touchdowns = touchdowns_;
+  s->touchdowns = touchdowns_.Count();
 }
 
 }  // namespace exo

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "core/control/robot_state.h"
+#include "core/control/touchdown_counter.h"
 #include "core/gait/reference_gait.h"
 #include "core/sim/balance.h"
 #include "core/sim/interaction_force.h"
@@ -92,7 +93,7 @@ class ExoSimulation {
   /// Reference phase in [0, 1).
   double Phase() const { return WrapPhase(Cycles()); }
   /// Right-foot touchdowns since reset (the model's own gait cycles).
-  int Touchdowns() const { return touchdowns_; }
+  int Touchdowns() const { return touchdowns_.Count(); }
   const GaitState& Reference() const { return reference_; }
   double JointAngle(std::size_t joint) const { return data_->qpos[qpos_adr_[joint]]; }
   double JointVelocity(std::size_t joint) const { return data_->qvel[dof_adr_[joint]]; }
@@ -159,8 +160,8 @@ class ExoSimulation {
   long long ticks_ = 0;
   Eigen::Vector3d applied_force_ = Eigen::Vector3d::Zero();
   GaitState reference_;
-  bool fallen_ = false, right_foot_loaded_ = false;
-  int touchdowns_ = 0;
+  bool fallen_ = false;
+  TouchdownCounter touchdowns_;
   uint64_t protocol_seed_ = 0;
 };
 

@@ -5,3 +5,5 @@ exo_add_test(admittance_controller_test SOURCES admittance_controller_test.cpp
   LIBS exo::session exo::sim exo::control LABELS control TIMEOUT 300)
 exo_add_test(optimal_gait_controller_test SOURCES optimal_gait_controller_test.cpp
   LIBS exo::control exo::session)
+exo_add_test(touchdown_counter_test SOURCES touchdown_counter_test.cpp LIBS exo::control
+  LABELS control)

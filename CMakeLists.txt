@@ -11,6 +11,12 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The networks' matrix products (Eigen, float) dominate a TRPO update; without -march the
+# compiler may use SSE2 only. Turn off for a binary that must run on other CPUs.
+option(EXO_NATIVE_ARCH "Optimise for this machine's CPU (-march=native)" ON)
+if(EXO_NATIVE_ARCH)
+  add_compile_options(-march=native)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(mujoco 2.2 REQUIRED)

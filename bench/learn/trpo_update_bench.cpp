@@ -8,6 +8,9 @@
 // Measured 2026-12 here (2 shared cores, load ~4.5, CPU time): FVP on 1200 samples 92 ms,
 // policy gradient on 6000 537 ms, whole policy step 1.75 s, value fit (5 epochs) 0.47 s —
 // about 2.2 s CPU per update, single-threaded; wall time was ~2.5x that under contention.
+// With -march=native (EXO_NATIVE_ARCH, the default since; AVX-512), beside a training run: FVP
+// 31 ms, gradient 186 ms, policy step 0.74 s, value fit 0.14 s CPU — 0.9 s per update, and the
+// training command went from 2 200 to 4 400 steps/s.
 
 #include <benchmark/benchmark.h>
 

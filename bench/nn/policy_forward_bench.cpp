@@ -6,6 +6,8 @@
 // Measured 2026-12 on this machine (AMD EPYC VM, 2 cores shared with other jobs, Release -O3,
 // SSE2 Eigen 3.4): PolicyModel::Act 28 µs wall / 26 µs CPU (median of 5), mean network alone
 // 27 µs. Under heavy contention (load 4.6 on 2 cores) wall time rose to 70-90 µs, CPU ~35 µs.
+// With -march=native (EXO_NATIVE_ARCH, the default since, AVX-512): Act 19 µs wall / 18 µs CPU,
+// measured beside a training run on both cores.
 // Re-run: `build/bench/policy_forward_bench --benchmark_repetitions=5`.
 
 #include <benchmark/benchmark.h>

@@ -14,8 +14,12 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # The networks' matrix products (Eigen, float) dominate a TRPO update; without -march the
 # compiler may use SSE2 only. Turn off for a binary that must run on other CPUs.
 option(EXO_NATIVE_ARCH "Optimise for this machine's CPU (-march=native)" ON)
+# GCC 12 then reports false "may be used uninitialized" warnings inside Eigen's AVX-512 packet
+# transposes (PacketMath.h ptranspose, inlined into every TU with a matrix product; the packet
+# block is fully written before it is read): that one warning is off in native builds.
+# AVX2 alone was measured 1.5x slower on the TRPO update (bench/learn/trpo_update_bench.cpp).
 if(EXO_NATIVE_ARCH)
-  add_compile_options(-march=native)
+  add_compile_options(-march=native -Wno-maybe-uninitialized)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -1,8 +1,3 @@
-// GCC 12 with -march=native (AVX-512) reports a false "may be used uninitialized" inside Eigen's
-// AVX-512 transpose (PacketMath.h ptranspose, inlined into the GEMM packing of this file's
-// products); the packet block is fully written before it is read.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-
 #include "core/nn/mlp.h"
 
 #include <Eigen/QR>

@@ -1,8 +1,11 @@
 // exobalance-cli train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init FILE]
 //   [--seed S] [--batch STEPS] [--workers W] [--assist-adaptive START]
 // --assist-adaptive START: instead of the stage's linear fade, the training assist starts at
-// START and follows the policy: -0.005 after an iteration whose mean episode lasts ≥ 60 % of the
-// limit, +0.005 (up to START) below 30 %. On --resume it continues from the CSV's last value.
+// START and follows the policy: -0.005 after an iteration whose mean episode lasts ≥ 40 % of the
+// limit, +0.005 (up to START) below 20 %. On --resume it continues from the CSV's last value.
+// The thresholds are low because training episodes carry the exploration noise: a policy whose
+// noisy episodes last 9 s of 20 walked 18 s deterministically at the same assist (session 3;
+// at ≥ 60 % the assist stalled at 0.03 for 2 M steps).
 // One progress line per iteration, a CSV log (train.csv), a checkpoint every 20 iterations
 // (Table 10's saving interval) and on SIGINT/SIGTERM, a reward plot (reward.png).
 
@@ -150,8 +153,8 @@ int Train(const std::vector<std::string>& argv) {
     if (adaptive) {
       const double limit = trainer->config().max_episode_steps, len = s.mean_episode_length;
       double next = assist->load();
-      if (len >= 0.6 * limit) next -= 0.005;
-      if (len < 0.3 * limit) next += 0.005;
+      if (len >= 0.4 * limit) next -= 0.005;
+      if (len < 0.2 * limit) next += 0.005;
       assist->store(std::clamp(next, 0.0, adaptive_start));
     }
     if (trainer->iteration() % kSaveInterval == 0) save();

@@ -106,7 +106,11 @@ int Train(const std::vector<std::string>& argv) {
     if (auto init = args.Optional("init")) {
       // a previous stage's checkpoint keeps its value network; a bare policy file resets it
       if (init->ends_with(".ckpt")) {
-        trainer->InitializeFromCheckpoint(*init, TrpoTrainer::ValueInit::kKeep);
+        const int before = trainer->InitializeFromCheckpoint(*init, TrpoTrainer::ValueInit::kKeep);
+        if (before != static_cast<int>(kObservationSize)) {
+          std::cout << "observation spec upgrade: " << before << " -> " << kObservationSize
+                    << " observations (the new ones start with zero weights)\n";
+        }
       } else {
         trainer->InitializeFrom(PolicyModel::Load(*init, {kObservationSpecVersion, -1, -1}),
                                 TrpoTrainer::ValueInit::kReset);

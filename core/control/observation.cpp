@@ -43,6 +43,8 @@ void BuildObservation(const RobotState& s, const GaitState& ref, double phase, f
   const double angle = 2 * M_PI * phase;
   *o++ = static_cast<float>(std::sin(angle));
   *o++ = static_cast<float>(std::cos(angle));
+  *o++ = static_cast<float>(std::sin(yaw));
+  *o++ = static_cast<float>(std::cos(yaw));
 }
 
 void ActionToTargets(const GaitState& ref, const float* action, JointTargets* targets) {

@@ -7,7 +7,7 @@
 // (orientation, phase); pelvis x, y are left out (walking is translation invariant), ZMP and
 // support centre are relative to the pelvis in the heading frame (yaw removed).
 //
-// Observation (112 floats, v1 and v2):
+// Observation (114 floats in v3; v1 and v2 had the first 112):
 //   [0, 30)    q̂: reference joint angles at the current phase, rad        (S_c)
 //   [30, 60)   q: joint angles, rad
 //   [60, 90)   q̇ × 0.1: joint velocities, rad/s scaled
@@ -21,6 +21,7 @@
 //   [105]      f_x / 100 N                                                 (f_x)
 //   [106, 110) force-bearing segment one-hot (right thigh, left thigh, right shank, left shank)
 //   [110, 112) sin, cos of 2π·phase
+//   [112, 114) sin, cos of the pelvis heading ψ (yaw about world z; the walk goes along +x) (v3)
 //
 // Action (60 floats, clipped to [-1, 1]): residuals around the reference (§2.1's target
 // positions and velocities of the 30 joints):
@@ -32,6 +33,11 @@
 // 200 N m per unit, so exploration noise alone (σ ≈ 0.37) shook every joint with ±74 N m.
 // v2 (observation unchanged) takes 0.5 rad/s: the velocity residual now corrects damping
 // rather than dominating the PD law.
+// v3 appends the heading. Everything else is in the heading frame, so a v2 policy could not see
+// its yaw: walking without the training assist's pelvis torque, it drifted into circles (yaw
+// 2.7 rad after 18 s, 0.39 m/s forward). Because v3 only appends, `train --init` widens a v2
+// checkpoint (TrpoTrainer::InitializeFromCheckpoint): it acts as before and learns the new
+// inputs. v2 model files are refused by the spec check.
 
 #include <cstddef>
 #include <cstdint>
@@ -41,8 +47,8 @@
 
 namespace exo {
 
-inline constexpr uint32_t kObservationSpecVersion = 2;
-inline constexpr std::size_t kObservationSize = 112;
+inline constexpr uint32_t kObservationSpecVersion = 3;
+inline constexpr std::size_t kObservationSize = 114;
 inline constexpr std::size_t kActionSize = 60;
 inline constexpr double kActionPositionScale = 0.4;  ///< rad per unit action
 inline constexpr double kActionVelocityScale = 0.5;  ///< rad/s per unit action

@@ -174,19 +174,26 @@ std::unique_ptr<TrpoTrainer> TrpoTrainer::FromCheckpoint(const std::string& path
   return trainer;
 }
 
-void TrpoTrainer::InitializeFromCheckpoint(const std::string& path, ValueInit value) {
+int TrpoTrainer::InitializeFromCheckpoint(const std::string& path, ValueInit value) {
   CheckpointState s = ReadCheckpoint(path);
-  CheckSizes(s.observation_size, s.action_size,
-             "TrpoTrainer::InitializeFromCheckpoint: checkpoint '" + path + "'");
-  policy_ = std::move(s.policy);
-  normalizer_ = std::move(s.normalizer);
+  const int extra = observation_size_ - s.observation_size;
+  const bool upgrade = extra > 0 && s.action_size == action_size_ &&
+                       s.config.observation_spec_version < config_.observation_spec_version;
+  if (!upgrade) {
+    CheckSizes(s.observation_size, s.action_size,
+               "TrpoTrainer::InitializeFromCheckpoint: checkpoint '" + path + "'");
+  }
+  policy_ = upgrade ? GaussianPolicy(s.policy.mean_network().WithExtraInputs(extra), s.policy.log_std())
+                    : std::move(s.policy);
+  normalizer_ = upgrade ? s.normalizer.WithExtraFeatures(extra) : std::move(s.normalizer);
   ResetValueNetwork();
   if (value == ValueInit::kKeep) {
-    value_ = std::move(s.value);
-    value_adam_ = std::move(s.value_adam);
+    value_ = upgrade ? ValueNetwork(s.value.network().WithExtraInputs(extra)) : std::move(s.value);
+    if (!upgrade) value_adam_ = std::move(s.value_adam);
   }
   iteration_ = 0;
   total_steps_ = 0;
+  return s.observation_size;
 }
 
 }  // namespace exo

@@ -108,7 +108,13 @@ class TrpoTrainer {
   void InitializeFrom(const PolicyModel& previous_stage, ValueInit value);
   /// As above from a previous stage's checkpoint (kKeep also keeps its Adam state). Throws
   /// std::runtime_error on a bad file, std::invalid_argument on a size mismatch.
-  void InitializeFromCheckpoint(const std::string& path, ValueInit value);
+  ///
+  /// Spec upgrade: a checkpoint of an older observation spec version with fewer observations
+  /// (same actions) is widened: the new observations are appended with zero first-layer weights
+  /// and unit-variance normaliser entries, so the policy acts as before until it learns to use
+  /// them (the value network's Adam state restarts). This holds only for spec versions that
+  /// append (core/control/observation.h says which). Returns the checkpoint's observation count.
+  int InitializeFromCheckpoint(const std::string& path, ValueInit value);
 
  private:
   struct CheckpointState;

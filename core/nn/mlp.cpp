@@ -98,6 +98,27 @@ void Mlp::InitializeXavier(std::mt19937_64& rng) {
   }
 }
 
+Mlp Mlp::WithExtraInputs(int extra) const {
+  if (extra < 0 || layers_.empty()) {
+    throw std::invalid_argument("Mlp::WithExtraInputs: need a network and extra >= 0 (got " +
+                                std::to_string(extra) + ")");
+  }
+  std::vector<int> sizes;
+  std::vector<Activation> activations;
+  for (const Layer& l : layers_) {
+    sizes.push_back(l.out);
+    activations.push_back(l.activation);
+  }
+  Mlp wider(input_size_ + extra, sizes, activations);  // parameters start at zero
+  wider.Weight(0).leftCols(input_size_) = Weight(0);
+  wider.Bias(0) = Bias(0);
+  for (int i = 1; i < NumLayers(); ++i) {
+    wider.Weight(i) = Weight(i);
+    wider.Bias(i) = Bias(i);
+  }
+  return wider;
+}
+
 void Mlp::SetParameters(const Eigen::Ref<const Eigen::VectorXf>& parameters) {
   if (parameters.size() != params_.size()) {
     throw std::invalid_argument("Mlp::SetParameters: got " + std::to_string(parameters.size()) +

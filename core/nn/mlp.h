@@ -50,6 +50,10 @@ class Mlp {
   void InitializeXavier(std::mt19937_64& rng);
 
   int InputSize() const { return input_size_; }
+  /// A copy with `extra` (>= 0) more inputs appended, their first-layer weights zero: it
+  /// computes the same function of the old inputs (observation-spec upgrades that append
+  /// features keep a trained network). Allocates; not for the control tick.
+  Mlp WithExtraInputs(int extra) const;
   /// Width of the last layer (0 for an empty network).
   int OutputSize() const { return layers_.empty() ? 0 : layers_.back().out; }
   int NumLayers() const { return static_cast<int>(layers_.size()); }

@@ -63,6 +63,20 @@ void RunningNormalizer::Reset() {
   m2_.setZero();
 }
 
+RunningNormalizer RunningNormalizer::WithExtraFeatures(int extra) const {
+  if (extra < 0) {
+    throw std::invalid_argument("RunningNormalizer::WithExtraFeatures: extra " +
+                                std::to_string(extra) + " < 0");
+  }
+  RunningNormalizer wider(size() + extra, clip_);
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(wider.size());
+  Eigen::VectorXd m2 = Eigen::VectorXd::Constant(wider.size(), count_);  // variance 1
+  mean.head(size()) = mean_;
+  m2.head(size()) = m2_;
+  wider.SetState(count_, mean, m2);
+  return wider;
+}
+
 void RunningNormalizer::SetState(double count, const Eigen::VectorXd& mean,
                                  const Eigen::VectorXd& m2) {
   if (mean.size() != mean_.size() || m2.size() != mean_.size() || !(count >= 0) ||

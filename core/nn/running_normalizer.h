@@ -42,6 +42,9 @@ class RunningNormalizer {
   void Merge(const RunningNormalizer& other);
   /// Forgets all samples.
   void Reset();
+  /// A copy with `extra` (>= 0) more features appended, each with mean 0 and variance 1 at the
+  /// current count (then updated like the others). Allocates.
+  RunningNormalizer WithExtraFeatures(int extra) const;
   /// Replaces the statistics (used by file loading). Throws std::invalid_argument on size
   /// mismatch, negative count or negative M2.
   void SetState(double count, const Eigen::VectorXd& mean, const Eigen::VectorXd& m2);

@@ -35,6 +35,29 @@ TrpoTrainer::EnvironmentFactory PointMassFactory() {
   return [](int) { return std::make_unique<test::PointMassEnvironment>(); };
 }
 
+// the point mass with two more observations appended (an observation-spec upgrade)
+class WiderPointMass final : public Environment {
+ public:
+  std::size_t ObservationSize() const override { return inner_.ObservationSize() + 2; }
+  std::size_t ActionSize() const override { return inner_.ActionSize(); }
+  void Reset(uint64_t seed, float* observation) override {
+    inner_.Reset(seed, observation);
+    Append(observation);
+  }
+  StepResult Step(const float* action, float* observation) override {
+    const StepResult r = inner_.Step(action, observation);
+    Append(observation);
+    return r;
+  }
+
+ private:
+  void Append(float* observation) const {
+    observation[inner_.ObservationSize()] = 0.7f;
+    observation[inner_.ObservationSize() + 1] = -0.3f;
+  }
+  test::PointMassEnvironment inner_;
+};
+
 // the statistics that must be reproducible (not the timings)
 bool SameStats(const IterationStats& a, const IterationStats& b) {
   auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
@@ -191,6 +214,39 @@ class TrpoTrainerTest : public QObject {
     QVERIFY(stage3.value().network().Parameters() != stage1.value().network().Parameters());
     QCOMPARE(stage3.value_optimizer().step_count(), int64_t{0});
     QCOMPARE(stage3.Iterate().iteration, 1);
+  }
+
+  void olderSpecCheckpointIsWidened() {
+    TrpoTrainer old_spec(SmallConfig(4), PointMassFactory());
+    old_spec.Iterate();
+    const std::string checkpoint = Path("spec7.exotrpo");
+    old_spec.SaveCheckpoint(checkpoint);
+    TrpoConfig config = SmallConfig(5);
+    config.observation_spec_version = 8;  // appends two observations
+    const auto wider = [](int) { return std::make_unique<WiderPointMass>(); };
+    TrpoTrainer upgraded(config, wider);
+    QCOMPARE(upgraded.InitializeFromCheckpoint(checkpoint, TrpoTrainer::ValueInit::kKeep), 4);
+    QCOMPARE(upgraded.policy().ObservationSize(), 6);
+    QCOMPARE(upgraded.value().ObservationSize(), 6);
+    // the widened policy acts as the old one, whatever the new inputs hold
+    const float raw[6] = {0.3f, -0.7f, 0.1f, 0.0f, 5.0f, -5.0f};
+    float old_in[4], new_in[6];
+    old_spec.normalizer().Normalize(raw, old_in);
+    upgraded.normalizer().Normalize(raw, new_in);
+    Mlp::Workspace ws_old = old_spec.policy().MakeWorkspace(), ws_new = upgraded.policy().MakeWorkspace();
+    const Eigen::VectorXf a_old = old_spec.policy().Act(Eigen::Map<const Eigen::VectorXf>(old_in, 4), ws_old);
+    const Eigen::VectorXf a_new = upgraded.policy().Act(Eigen::Map<const Eigen::VectorXf>(new_in, 6), ws_new);
+    QVERIFY((a_old - a_new).cwiseAbs().maxCoeff() < 1e-6f);
+    QCOMPARE(upgraded.Iterate().iteration, 1);
+
+    // the same spec version with other sizes is a mismatch, not an upgrade
+    TrpoTrainer same_spec(SmallConfig(5), wider);
+    try {
+      same_spec.InitializeFromCheckpoint(checkpoint, TrpoTrainer::ValueInit::kKeep);
+      QFAIL("a same-spec checkpoint with 4 observations was accepted for 6");
+    } catch (const std::invalid_argument& e) {
+      QVERIFY2(QString(e.what()).contains("4 observations"), e.what());
+    }
   }
 
   void rejectsBadConfig() {

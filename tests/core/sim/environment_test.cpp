@@ -1,4 +1,4 @@
-// ExoEnvironment (core/sim/exo_environment.h): reproducible resets, the spec-v1 observation
+// ExoEnvironment (core/sim/exo_environment.h): reproducible resets, the spec-v3 observation
 // layout (core/control/observation.h), the rewards of §2.2 by hand, Table 2/10 stages and the
 // episode's end.
 #include <QtTest>
@@ -46,7 +46,7 @@ class EnvironmentTest : public QObject {
  private slots:
   void sizes() {
     ExoEnvironment env(Config(), test::WalkingGait());
-    QCOMPARE(env.ObservationSize(), std::size_t{112});
+    QCOMPARE(env.ObservationSize(), std::size_t{114});
     QCOMPARE(env.ActionSize(), std::size_t{60});
   }
 
@@ -128,6 +128,10 @@ class EnvironmentTest : public QObject {
       const double expected = 2 * M_PI * sim.Phase();
       QVERIFY2(std::abs(std::remainder(angle - expected, 2 * M_PI)) < 1e-5,
                qPrintable(QString("%1 vs %2").arg(angle).arg(expected)));
+      // heading: the pelvis yaw, on the unit circle
+      const Eigen::Matrix3d& rot = sim.PelvisRotation();
+      const double yaw = std::atan2(rot(1, 0), rot(0, 0));
+      QVERIFY(std::abs(o[112] - std::sin(yaw)) < 1e-6 && std::abs(o[113] - std::cos(yaw)) < 1e-6);
     }
     // b takes both values: 0 once the walking model loses its balance, 1 in quiet stance
     bool zero_seen = o[104] == 0.0f;

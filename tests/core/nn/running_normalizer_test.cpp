@@ -66,6 +66,18 @@ class RunningNormalizerTest : public QObject {
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, merged.Merge(RunningNormalizer(3)));
   }
 
+  void extraFeaturesStartAtUnitVariance() {
+    RunningNormalizer n(2);
+    n.Update(Eigen::MatrixXf::Random(2, 50) * 3.0f);
+    const RunningNormalizer wider = n.WithExtraFeatures(2);
+    QCOMPARE(wider.size(), 4);
+    QCOMPARE(wider.count(), n.count());
+    QVERIFY(wider.mean().head(2) == n.mean());
+    QVERIFY((wider.Variance().head(2) - n.Variance()).cwiseAbs().maxCoeff() < 1e-12);
+    QCOMPARE(wider.mean()[2], 0.0);
+    QVERIFY(std::abs(wider.Variance()[3] - 1.0) < 1e-12);
+  }
+
   void normalizesAndClips() {
     RunningNormalizer n(2, 3.0f);
     const float identity_in[2] = {2.0f, -7.0f};

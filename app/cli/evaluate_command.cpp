@@ -12,6 +12,7 @@
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "app/cli/json_output.h"
+#include "core/sim/exo_simulation.h"
 
 namespace exo::cli {
 namespace {
@@ -46,7 +47,7 @@ int Evaluate(const std::vector<std::string>& argv) {
   o.controller = args.String("controller", "bdmg");
   o.model_path = args.Optional("model");
   o.session.duration_s = args.Number("seconds", 20, 0.1, 3600);
-  o.sim.friction = args.Number("friction", 1.0, 0.05, 3.0);
+  o.sim.friction = args.Number("friction", SimConfig{}.friction, 0.05, 3.0);
   o.sim.assist.strength = args.Number("assist", 0.0, 0.0, 1.0);
   o.keep_samples = true;
   auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));

@@ -18,6 +18,7 @@
 #include "core/metrics/session_metrics.h"
 #include "core/session/sample_sink.h"
 #include "core/session/session_runner.h"
+#include "core/sim/exo_simulation.h"
 #include "core/sim/protocol.h"
 #include "database/records.h"
 
@@ -56,7 +57,7 @@ struct RunRequest {
   app::WearerChoice wearer = app::WearerChoice::kAuto;
   std::optional<Protocol> protocol;
   SessionConfig session;
-  double friction = 1.0;
+  double friction = SimConfig{}.friction;
   double body_weight_support = 0;  ///< share of m g, [0, 0.5]
   uint64_t seed = 1;
 };

@@ -18,6 +18,7 @@
 #include "app/cli/clinic_commands.h"
 #include "app/cli/clinic_support.h"
 #include "app/cli/session_backend.h"
+#include "core/sim/exo_simulation.h"
 #include "core/sim/mujoco_handles.h"
 #include "core/metrics/metric_values.h"
 #include "database/metric_repository.h"
@@ -159,7 +160,7 @@ int Run(const std::vector<std::string>& argv) {
   request.session.start_phase = args.Number("phase", 0, 0, 0.999999);
   request.session.realtime = args.Flag("realtime") || backend.mode == SessionMode::kHardware;
   request.seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
-  request.friction = args.Number("friction", 1.0, limits::kMinFriction, limits::kMaxFriction);
+  request.friction = args.Number("friction", SimConfig{}.friction, limits::kMinFriction, limits::kMaxFriction);
   request.body_weight_support = args.Number("bws", 0.0, 0.0, 0.5);
   params.seed = request.seed;
   params.friction = request.friction;

@@ -7,6 +7,7 @@
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "app/cli/json_output.h"
+#include "core/sim/exo_simulation.h"
 
 namespace exo::cli {
 namespace {
@@ -40,7 +41,7 @@ int Simulate(const std::vector<std::string>& argv) {
   if (args.Has("cycles") && !args.Has("seconds")) o.session.duration_s = 0;
   o.session.start_phase = args.Number("phase", 0, 0, 0.999999);
   o.seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
-  o.sim.friction = args.Number("friction", 1.0, 0.05, 3.0);
+  o.sim.friction = args.Number("friction", SimConfig{}.friction, 0.05, 3.0);
   o.sim.body_weight_support = args.Number("bws", 0.0, 0.0, 0.5);
   o.frames_dir = args.Optional("frames");
   o.frame_every = static_cast<int>(args.Integer("frame-every", 5, 1, 1000));

@@ -53,12 +53,13 @@ ControllerSet MakeControllers(const std::string& name, const std::optional<std::
 
   const std::string path = model_path.value_or(DefaultBdmgModelPath());
   const bool needs_policy =
-      (name != "position" && name != "admittance") || wearer == WearerChoice::kBdmg;
+      (name != "position" && name != "admittance") || wearer != WearerChoice::kReference;
   ControllerSet set;
   if (needs_policy) {
     if (!std::filesystem::exists(path)) {
       throw std::runtime_error("controller '" + name + "' needs a BDMG model; '" + path +
-                               "' does not exist (train one with 'exobalance-cli train' or pass --model)");
+                               "' does not exist (train one with 'exobalance-cli train', pass --model, or run position or "
+                               "admittance control with --wearer reference)");
     }
     set.policy = std::make_shared<BdmgPolicy>(path);
   }

@@ -24,10 +24,10 @@ struct ControllerSet {
   std::unique_ptr<Controller> controller;
 };
 
-/// What the wearer's own joints follow. "auto": the BDMG's virtual action space when the
-/// controller runs a BDMG anyway (bdmg, optimal), else the reference. Decision: the shipped
-/// BDMG does not yet keep the wearer up (models/bdmg/MODEL_CARD.md), so it is not yet the human
-/// model of position and admittance control; ask for it with kBdmg (--wearer bdmg).
+/// What the wearer's own 26 joints follow. "auto" = kBdmg: the BDMG's virtual action space
+/// (§2.1), the model of the wearer's balance response, under every controller, so that only the
+/// four exoskeleton joints differ between controllers (issue 2 §5). kReference (PD tracking of
+/// the reference) runs position and admittance control without a BDMG model file.
 enum class WearerChoice { kAuto, kReference, kBdmg };
 
 /// Builds `name` ("position", "bdmg", ...). `model_path` overrides the BDMG model. Throws

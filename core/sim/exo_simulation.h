@@ -42,7 +42,9 @@ struct TrainingAssist {
 /// Simulation settings. Rates: physics step from the MJCF (5 ms), control step control_dt.
 struct SimConfig {
   std::string model_path = DefaultModelPath();
-  double friction = 1.0;             ///< ground sliding friction (curriculum: 1.0, 1.7)
+  /// ground sliding friction. Default: the curriculum's stages 3-4 (Table 10), the ground the
+  /// shipped BDMG was trained on; it falls far more often at 1.0 (models/bdmg/MODEL_CARD.md)
+  double friction = 1.7;
   double body_weight_support = 0.0;  ///< harness: upward force at the pelvis, share of m g, [0, 0.5]
   double control_dt = 0.02;          ///< control period, s (50 Hz); a multiple of the timestep
   double fall_height_m = 0.55;       ///< pelvis below this height is a fall

@@ -77,6 +77,9 @@ void InteractionForceModel::Update(const mjData* d, double dt) {
   const Eigen::Vector2d p = SegmentCentre(d, leg_);
   const double k = config_.stiffness;
   local_force_ = Eigen::Vector3d(k * (aim_.x() - p.x()), 0, k * (aim_.y() - p.y()));
+  // the wearer pushes no harder than the segment's f_max (see the header)
+  const double magnitude = local_force_.norm();
+  if (magnitude > FMax()) local_force_ *= FMax() / magnitude;
   elapsed_ += dt;
   if (local_force_.norm() < config_.f_min || elapsed_ >= config_.timeout_s) Stop();
 }

@@ -1,9 +1,7 @@
-// The shipped BDMG (models/bdmg/bdmg.policy) loads against the code's observation spec and does
-// what its model card says. The guard is "walks 10 s without falling"; the shipped
-// stage-4 policy does not (MODEL_CARD.md: 2.15 s upright on average), so this test guards the
-// level it reaches — at least 1.4× the upright time of whole-body position control from the same
-// phases (measured 1.63 s vs 1.02 s) — and fails if an environment or spec change breaks the
-// policy. Raise it to 10 s when a policy reaches that.
+// The shipped BDMG (models/bdmg/bdmg.policy) loads against the code's observation spec and walks
+// 10 s without falling from four phases of the gait (the guard against environment or
+// spec changes that would silently break it), on the default ground (SimConfig::friction, the
+// curriculum's last stages).
 
 #include <QtTest>
 
@@ -23,20 +21,18 @@ class ShippedModelTest : public QObject {
     QCOMPARE(set.policy->Model().ActionSize(), static_cast<int>(kActionSize));
   }
 
-  void staysUpLongerThanPositionControl() {
+  void walksTenSecondsFromFourPhases() {
     auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
-    double bdmg = 0, position = 0;
     for (double phase : {0.0, 0.25, 0.5, 0.75}) {
       app::SimulatedSessionOptions o;
       o.session.duration_s = 10;
       o.session.start_phase = phase;
       o.controller = "bdmg";
-      bdmg += app::RunSimulatedSession(o, gait).seconds_simulated;
-      o.controller = "position";
-      position += app::RunSimulatedSession(o, gait).seconds_simulated;
+      const app::SimulatedSessionResult r = app::RunSimulatedSession(o, gait);
+      qInfo("phase %.2f: %.2f s, %.2f m", phase, r.seconds_simulated, r.metrics.distance_m);
+      QVERIFY2(!r.fell, qPrintable(QString("fell after %1 s from phase %2").arg(r.seconds_simulated).arg(phase)));
+      QVERIFY2(r.metrics.distance_m > 2.0, qPrintable(QString("walked only %1 m").arg(r.metrics.distance_m)));
     }
-    qInfo("mean upright time over 4 phases: bdmg %.2f s, position control %.2f s", bdmg / 4, position / 4);
-    QVERIFY2(bdmg >= 1.4 * position, qPrintable(QString("bdmg %1 s vs position %2 s").arg(bdmg).arg(position)));
   }
 };
 

@@ -15,6 +15,7 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
+#include "core/sim/exo_simulation.h"
 #include "database/database_error.h"
 #include "database/patient_repository.h"
 #include "database/protocol_repository.h"
@@ -68,7 +69,7 @@ NewSessionScreen::NewSessionScreen(UiContext& context, QWidget* parent)
       cycles_(new QSpinBox),
       speed_(number(0, limits::kMaxWalkingSpeedMps, 0.5, 2, tr(" m/s"), "sessionSpeed")),
       support_(number(0, limits::kMaxBodyWeightSupportPct, 30, 0, tr(" %"), "sessionSupport")),
-      friction_(number(0, limits::kMaxFriction, 1.0, 2, QString(), "sessionFriction")),
+      friction_(number(0, limits::kMaxFriction, SimConfig{}.friction, 2, QString(), "sessionFriction")),
       fMaxHip_(number(0, limits::kMaxForceLimitN, 300, 0, tr(" N"), "sessionFMaxHip")),
       fMaxKnee_(number(0, limits::kMaxForceLimitN, 65, 0, tr(" N"), "sessionFMaxKnee")),
       fMin_(number(0, limits::kMaxForceLimitN, 10, 0, tr(" N"), "sessionFMin")),

@@ -181,6 +181,34 @@ class InteractionForceTest : public QObject {
     QVERIFY(f.Magnitude() > 60);  // moved away from the aim: the strap pulls harder
   }
 
+  void saturatesAtFMax_data() {
+    QTest::addColumn<int>("leg");
+    QTest::addColumn<double>("f_max");
+    QTest::newRow("right shank") << int(ForceLeg::kRightShank) << 65.0;
+    QTest::newRow("left thigh") << int(ForceLeg::kLeftThigh) << 300.0;
+  }
+  void saturatesAtFMax() {
+    QFETCH(int, leg);
+    QFETCH(double, f_max);
+    Pose pose;
+    InteractionForceModel f(pose.m.get());
+    const auto l = static_cast<ForceLeg>(leg);
+    const Arc a = ArcOf(l);
+    const double start = l == ForceLeg::kLeftThigh ? -0.2 : 0.6;
+    pose.Set(a.joint, start);
+    f.Start(pose.d.get(), l, -0.5 * f_max);
+    // the walk swings the segment 0.6 rad on: the strap law alone would give k * 0.6 r >> f_max
+    pose.Move(a.joint, start + 0.6);
+    f.Update(pose.d.get(), 0.02);
+    QVERIFY(f.Active());
+    QVERIFY2(std::abs(f.Magnitude() - f_max) < 1e-9, qPrintable(Num(f.Magnitude())));
+    // still pointing from the segment towards the aim
+    const Eigen::Vector2d p = f.SegmentCentre(pose.d.get(), l);
+    pose.Move(a.joint, start);
+    const Eigen::Vector2d towards_aim = f.SegmentCentre(pose.d.get(), l) - p;
+    QVERIFY(Eigen::Vector2d(f.LocalForce().x(), f.LocalForce().z()).dot(towards_aim) > 0);
+  }
+
   void releaseBelowFMin_data() {
     QTest::addColumn<double>("force");  // |F| left after the move, N
     QTest::addColumn<bool>("active");

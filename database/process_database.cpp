@@ -394,13 +394,14 @@ std::vector<CorrectionRecord> ProcessDatabase::LoadCorrections() const {
 }
 
 std::vector<ProcessSourceSummary> ProcessDatabase::Summary() const {
-  // the compliance tolerance of core/control/recognizer_input.h: 180 N thighs, 65 N shanks
+  // AtOrAboveTolerance of core/control/recognizer_input.h: from 180 N on thighs, 65 N on shanks,
+  // less its 0.01 N resolution
   Statement s = Prepare(R"sql(
     SELECT r.source, count(DISTINCT r.id), count(DISTINCT t.run_id || ':' || t.episode), count(*),
       sum((t.sets & 1) != 0), sum((t.sets & 1) != 0 AND t.balanced_next = 0),
       sum((t.sets & 2) != 0),
-      sum((t.sets & 2) != 0 AND ((t.force_leg_next IN (0, 1) AND t.force_next_n > 180) OR
-                                  (t.force_leg_next IN (2, 3) AND t.force_next_n > 65))),
+      sum((t.sets & 2) != 0 AND ((t.force_leg_next IN (0, 1) AND t.force_next_n >= 179.99) OR
+                                  (t.force_leg_next IN (2, 3) AND t.force_next_n >= 64.99))),
       sum((t.sets & 2) != 0 AND t.force_leg >= 0)
     FROM transitions t JOIN dataset_runs r ON r.id = t.run_id GROUP BY r.source ORDER BY r.source)sql");
   std::vector<ProcessSourceSummary> out;

@@ -66,7 +66,7 @@ RecognizerVerdict AbnormalCommandRecognizer::Assess(const RecognizerInput& input
   v.force_next_n = compliance_->Predict(compliance_in_.data(), compliance_ws_)[0];
   v.finite = std::isfinite(v.p_balanced) && std::isfinite(v.force_next_n);
   v.imbalance = v.p_balanced < balance_threshold_;
-  v.overload = v.force_next_n > ComplianceToleranceN(input.force_leg);
+  v.overload = PredictedOverload(v.force_next_n, input.force_leg);
   return v;
 }
 

@@ -5,7 +5,7 @@
 // Each tick: the BDMG's exo command X; the recognizer predicts, from M_B + X, the probability
 // that the system is balanced at the next step and, from M_S + X, the interaction force at the
 // next step (core/control/recognizer_input.h). The command is abnormal when
-//   P(balanced) < balance_threshold    or    predicted force > ComplianceToleranceN(segment).
+//   P(balanced) < balance_threshold    or    PredictedOverload(predicted force, segment).
 // An abnormal command is replaced by the corrector's Z (a network forward of M_B, M_S, X, Y,
 // distilled from the offline PSO of §4.1), clamped to §4.1's search box Ω between X and the
 // reference's extreme point Y. Flags: kControlAbnormal on every flagged tick, kControlCorrected
@@ -31,7 +31,7 @@ struct RecognizerVerdict {
   double p_balanced = 1;    ///< predicted P(b = 1 at the next step)
   double force_next_n = 0;  ///< predicted |F| at the next step, N
   bool imbalance = false;   ///< p_balanced < threshold
-  bool overload = false;    ///< force_next_n > ComplianceToleranceN(loaded segment)
+  bool overload = false;    ///< PredictedOverload(force_next_n, loaded segment)
   bool finite = true;       ///< both networks gave finite outputs
   bool Abnormal() const { return finite && (imbalance || overload); }
 };

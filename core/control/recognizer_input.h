@@ -33,8 +33,11 @@
 // Compliance decision (the paper's Table 5 says cross-entropy with one output; §3.2 says the
 // label is "the scalar value of the interaction force at the next time step"): the compliance
 // network regresses f_{t+1} = |F| at the next step, in N. The abnormal class is
-// f_{t+1} > ComplianceToleranceN(segment) = min(f_max of the segment, 180 N safety threshold),
-// i.e. above 180 N on a thigh, above 65 N on a shank; with no force nothing is abnormal. The
+// f_{t+1} >= ComplianceToleranceN(segment) = min(f_max of the segment, 180 N safety threshold),
+// i.e. from 180 N on a thigh, from 65 N on a shank (AtOrAboveTolerance); with no force nothing
+// is abnormal. "At or above": the strap force saturates at f_max (core/sim/interaction_force.h),
+// so a shank pushed to its limit reads exactly 65 N, and "above" made that label a coin toss of
+// rounding (2 685 of 3 022 shank samples sat at 65.00 N). The
 // prediction is thresholded the same way (on the segment loaded now), so accuracy, precision and
 // recall of the abnormal class are computed on one definition for labels and predictions.
 
@@ -106,6 +109,20 @@ constexpr double SegmentFMaxN(ForceLeg leg) noexcept {
 constexpr double ComplianceToleranceN(ForceLeg leg) noexcept {
   if (leg == ForceLeg::kNone) return std::numeric_limits<double>::infinity();
   return SegmentFMaxN(leg) < kForceSafetyThresholdN ? SegmentFMaxN(leg) : kForceSafetyThresholdN;
+}
+/// Force resolution of the abnormal-force test, N (a force sensor's, far below any tolerance).
+inline constexpr double kForceResolutionN = 0.01;
+/// The abnormal compliance condition: `force_n` at or above the tolerance of `leg`.
+constexpr bool AtOrAboveTolerance(double force_n, ForceLeg leg) noexcept {
+  return force_n >= ComplianceToleranceN(leg) - kForceResolutionN;
+}
+/// The recognizer's compliance flag on a predicted next-step force: from 95 % of the tolerance.
+/// The margin is a decision: the labels pile up at the saturated limit itself (a shank at
+/// exactly 65 N), where a regression lands half of its predictions just below; a recognizer
+/// that must act before the limit flags a little early.
+inline constexpr double kPredictedOverloadShare = 0.95;
+constexpr bool PredictedOverload(double predicted_force_n, ForceLeg leg) noexcept {
+  return predicted_force_n >= kPredictedOverloadShare * ComplianceToleranceN(leg);
 }
 /// §2.2's compliance reward r_s of a force `force_n` on a segment with `f_max`:
 /// 1 below f_min (10 N), else ((f_max − f)/f_max)^3, floored at 0.

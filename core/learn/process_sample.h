@@ -51,7 +51,7 @@ struct ProcessSample {
   /// Abnormal balance label: imbalance at the next step.
   bool ImbalanceNext() const { return !balanced_next; }
   /// Abnormal compliance label: f_{t+1} above the tolerance of the segment it loads then.
-  bool OverloadNext() const { return force_next_n > ComplianceToleranceN(force_leg_next); }
+  bool OverloadNext() const { return AtOrAboveTolerance(force_next_n, force_leg_next); }
 };
 
 }  // namespace exo

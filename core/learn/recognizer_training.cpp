@@ -79,7 +79,7 @@ RecognizerDataset MakeComplianceDataset(std::span<const ProcessSample> samples,
     const double f_now =
         std::sqrt(s.input.force[0] * s.input.force[0] + s.input.force[1] * s.input.force[1] +
                   s.input.force[2] * s.input.force[2]);
-    d.abnormal_now.push_back(f_now > ComplianceToleranceN(s.input.force_leg) ? 1 : 0);
+    d.abnormal_now.push_back(AtOrAboveTolerance(f_now, s.input.force_leg) ? 1 : 0);
   }
   return d;
 }
@@ -99,7 +99,7 @@ std::vector<uint8_t> PredictAbnormal(const SupervisedModel& model, const Recogni
       flags[k] = p < balance_threshold ? 1 : 0;
     } else {
       const ForceLeg leg = data.leg_now[static_cast<std::size_t>(indices[k])];
-      flags[k] = y(0, c) > ComplianceToleranceN(leg) ? 1 : 0;
+      flags[k] = PredictedOverload(y(0, c), leg) ? 1 : 0;
     }
   }
   return flags;

@@ -6,7 +6,7 @@
 // Labels (core/control/recognizer_input.h): balance class 0 = imbalance at the next step
 // (g = 0, the abnormal class), class 1 = balanced. Compliance: regression of f_{t+1} in units
 // of kComplianceOutputScaleN (squared loss on f/100 N; Table 5's "cross-entropy" cannot apply
-// to a one-output regression); abnormal = f above ComplianceToleranceN of the segment.
+// to a one-output regression); abnormal = AtOrAboveTolerance(f, segment).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -72,7 +72,7 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
                                                 const SupervisedProgress& progress = {});
 
 /// Predicted abnormal flags of `model` for samples `indices` of `data` (balance: P(balanced) <
-/// balance_threshold; compliance: predicted f > ComplianceToleranceN(leg at t)).
+/// balance_threshold; compliance: PredictedOverload(predicted f, leg at t)).
 std::vector<uint8_t> PredictAbnormal(const SupervisedModel& model, const RecognizerDataset& data,
                                      const std::vector<Eigen::Index>& indices,
                                      double balance_threshold = 0.5);

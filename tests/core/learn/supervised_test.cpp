@@ -256,6 +256,12 @@ class SupervisedTest : public QObject {
     QVERIFY(s.OverloadNext());
     s.force_leg_next = ForceLeg::kRightThigh;
     QVERIFY(!s.OverloadNext());
+    // a shank pushed to its saturated limit is abnormal, whatever the last bit of rounding
+    QVERIFY(AtOrAboveTolerance(65.0, ForceLeg::kLeftShank));
+    QVERIFY(AtOrAboveTolerance(std::nextafter(65.0, 0.0), ForceLeg::kLeftShank));
+    QVERIFY(!AtOrAboveTolerance(64.9, ForceLeg::kLeftShank));
+    QVERIFY(AtOrAboveTolerance(180.0, ForceLeg::kRightThigh));
+    QVERIFY(!AtOrAboveTolerance(1e6, ForceLeg::kNone));
   }
 };
 

@@ -4,8 +4,9 @@
 // Falls: the shipped model standing in quiet stance (PD-held, sim_test_support.h), pushed over in
 // 28 seeded ways (direction, magnitude, segment, instant, duration), plus pushed walking. The
 // unperturbed criterion is measured on standing: under whole-body position control of the
-// reference the walking model falls within about 0.8 s (an open-loop humanoid), so its share
-// is reported, not asserted (see the qInfo lines).
+// reference the walking model falls within about 1 s (an open-loop humanoid), so its share
+// is reported, not asserted (see the qInfo lines). The walking BDMG does not meet it: b = 0 in
+// 98 % of its upright samples (evaluate's b_information; models/bdmg/MODEL_CARD.md says why).
 #include <QtTest>
 
 #include <algorithm>

@@ -37,9 +37,9 @@
 // i.e. from 180 N on a thigh, from 65 N on a shank (AtOrAboveTolerance); with no force nothing
 // is abnormal. "At or above": the strap force saturates at f_max (core/sim/interaction_force.h),
 // so a shank pushed to its limit reads exactly 65 N, and "above" made that label a coin toss of
-// rounding (2 685 of 3 022 shank samples sat at 65.00 N). The
-// prediction is thresholded the same way (on the segment loaded now), so accuracy, precision and
-// recall of the abnormal class are computed on one definition for labels and predictions.
+// rounding (2 685 of 3 022 shank samples sat at 65.00 N). A predicted force flags from 95 % of
+// the tolerance of the segment loaded now (PredictedOverload); accuracy, precision and recall
+// of the abnormal class compare those flags with the labels.
 
 #include <array>
 #include <cstdint>

@@ -72,4 +72,12 @@ long long Args::Integer(const std::string& name, long long fallback, long long l
   return v;
 }
 
+app::WearerChoice WearerOption(const Args& args) {
+  const std::string w = args.String("wearer", "auto");
+  if (w == "auto") return app::WearerChoice::kAuto;
+  if (w == "reference") return app::WearerChoice::kReference;
+  if (w == "bdmg") return app::WearerChoice::kBdmg;
+  throw UsageError("--wearer must be auto, reference or bdmg, got '" + w + "'");
+}
+
 }  // namespace exo::cli

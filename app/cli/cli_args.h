@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "app/wiring/controllers.h"
+
 namespace exo::cli {
 
 /// A usage error: the CLI prints the message and exits with code 2.
@@ -33,5 +35,8 @@ class Args {
   std::map<std::string, std::string> values_;
   std::set<std::string> flags_;
 };
+
+/// The --wearer option (auto, reference or bdmg; default auto). Throws UsageError otherwise.
+app::WearerChoice WearerOption(const Args& args);
 
 }  // namespace exo::cli

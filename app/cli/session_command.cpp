@@ -32,13 +32,6 @@
 namespace exo::cli {
 namespace {
 
-app::WearerChoice ParseWearerOption(const std::string& w) {
-  if (w == "auto") return app::WearerChoice::kAuto;
-  if (w == "reference") return app::WearerChoice::kReference;
-  if (w == "bdmg") return app::WearerChoice::kBdmg;
-  throw UsageError("--wearer must be auto, reference or bdmg, got '" + w + "'");
-}
-
 struct ResolvedProtocol {
   std::optional<int64_t> id;
   std::optional<Protocol> protocol;
@@ -140,7 +133,7 @@ int Run(const std::vector<std::string>& argv) {
     }
   }
   request.model_path = args.Optional("model");
-  request.wearer = ParseWearerOption(args.String("wearer", "auto"));
+  request.wearer = WearerOption(args);
   if (args.Has("seconds") && args.Has("cycles")) {
     throw UsageError("give either --seconds or --cycles, not both");
   }

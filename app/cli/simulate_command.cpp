@@ -10,16 +10,6 @@
 #include "core/sim/exo_simulation.h"
 
 namespace exo::cli {
-namespace {
-
-app::WearerChoice ParseWearer(const std::string& w) {
-  if (w == "auto") return app::WearerChoice::kAuto;
-  if (w == "reference") return app::WearerChoice::kReference;
-  if (w == "bdmg") return app::WearerChoice::kBdmg;
-  throw UsageError("--wearer must be auto, reference or bdmg, got '" + w + "'");
-}
-
-}  // namespace
 
 int Simulate(const std::vector<std::string>& argv) {
   const Args args(argv, {"controller", "protocol", "seconds", "seed", "friction", "frames", "model",
@@ -28,7 +18,7 @@ int Simulate(const std::vector<std::string>& argv) {
   app::SimulatedSessionOptions o;
   o.controller = args.String("controller", "position");
   o.model_path = args.Optional("model");
-  o.wearer = ParseWearer(args.String("wearer", "auto"));
+  o.wearer = WearerOption(args);
   if (auto p = args.Optional("protocol")) {
     try {
       o.protocol = Protocol::Load(*p);

@@ -110,10 +110,8 @@ Mlp Mlp::WithExtraInputs(int extra) const {
     activations.push_back(l.activation);
   }
   Mlp wider(input_size_ + extra, sizes, activations);  // parameters start at zero
-  wider.Weight(0).leftCols(input_size_) = Weight(0);
-  wider.Bias(0) = Bias(0);
-  for (int i = 1; i < NumLayers(); ++i) {
-    wider.Weight(i) = Weight(i);
+  for (int i = 0; i < NumLayers(); ++i) {
+    wider.Weight(i).leftCols(layer(i).in) = Weight(i);  // the first layer's new columns stay 0
     wider.Bias(i) = Bias(i);
   }
   return wider;

@@ -46,6 +46,7 @@ int Evaluate(const std::vector<std::string>& argv) {
   app::SimulatedSessionOptions o;
   o.controller = args.String("controller", "bdmg");
   o.model_path = args.Optional("model");
+  o.wearer = WearerOption(args);
   o.session.duration_s = args.Number("seconds", 20, 0.1, 3600);
   o.sim.friction = args.Number("friction", SimConfig{}.friction, 0.05, 3.0);
   o.sim.assist.strength = args.Number("assist", 0.0, 0.0, 1.0);

@@ -5,6 +5,7 @@
 // Knees and elbows are single angles about DeepMimic's lateral z, i.e. about -y here: they flip
 // sign. The clip has no wrists: they stay 0.
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -44,6 +45,56 @@ void CloseLoop(std::vector<GaitFrame>& frames) {
     frames[i].root_pos.z() += w * (first.root_pos.z() - last.root_pos.z());
     frames[i].root_quat =
         (Eigen::Quaterniond::Identity().slerp(w, rot_error) * frames[i].root_quat).normalized();
+  }
+}
+
+// Change of a channel across interval k (frames k-1 -> k) beyond what its neighbours' changes
+// predict: the jump a seam adds.
+double Jump(double before2, double before, double after, double after2) {
+  return (after - before) - 0.5 * ((before - before2) + (after2 - after));
+}
+
+double JointJump(const std::vector<GaitFrame>& f, std::size_t k, std::size_t j) {
+  return Jump(f[k - 2].q[j], f[k - 1].q[j], f[k].q[j], f[k + 1].q[j]);
+}
+
+// The clip is half a cycle followed by its mirror image, and the half does not end where its
+// mirror begins: at that seam the pelvis yaw jumps 0.12 rad and the chest twist 0.11 rad within
+// one frame (33 ms), which the servos turn into a yaw kick at every step. Find the seam (the
+// interval whose joint jump stands out at least 4x from the median interval's) and take the jump
+// out with a ramp on each side: the frames before it rise to +J/2, those after it start at -J/2,
+// and both ramps are zero at the loop's ends, so the loop stays closed. Runs after CloseLoop.
+void CloseMirrorSeam(std::vector<GaitFrame>& frames) {
+  const std::size_t n = frames.size() - 1;
+  std::vector<double> size(n + 1, 0.0);
+  for (std::size_t k = 2; k + 1 <= n; ++k) {
+    for (std::size_t j = 0; j < kJointCount; ++j) size[k] += std::abs(JointJump(frames, k, j));
+  }
+  std::vector<double> sorted(size.begin() + 2, size.end() - 1);
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const std::size_t k = static_cast<std::size_t>(std::max_element(size.begin(), size.end()) - size.begin());
+  if (size[k] < 4 * sorted[sorted.size() / 2]) return;
+
+  std::array<double, kJointCount> jump{};
+  for (std::size_t j = 0; j < kJointCount; ++j) jump[j] = JointJump(frames, k, j);
+  Eigen::Vector2d pos_jump;
+  for (int a = 1; a <= 2; ++a) {
+    pos_jump[a - 1] = Jump(frames[k - 2].root_pos[a], frames[k - 1].root_pos[a],
+                           frames[k].root_pos[a], frames[k + 1].root_pos[a]);
+  }
+  auto step = [&](std::size_t i) { return frames[i].root_quat * frames[i - 1].root_quat.conjugate(); };
+  const Eigen::Quaterniond expected = step(k - 1).slerp(0.5, step(k + 1));
+  const Eigen::Quaterniond rot_jump = (step(k) * expected.conjugate()).normalized();
+
+  for (std::size_t i = 0; i <= n; ++i) {
+    // +1/2 of the jump just before the seam, -1/2 just after, 0 at both ends of the loop
+    const double w = i < k ? 0.5 * i / (k - 1.0) : -0.5 * (n - i) / static_cast<double>(n - k);
+    GaitFrame& f = frames[i];
+    for (std::size_t j = 0; j < kJointCount; ++j) f.q[j] += w * jump[j];
+    f.root_pos.y() += w * pos_jump[0];
+    f.root_pos.z() += w * pos_jump[1];
+    const Eigen::Quaterniond part = Eigen::Quaterniond::Identity().slerp(std::abs(w), rot_jump);
+    f.root_quat = ((w >= 0 ? part : part.conjugate()) * f.root_quat).normalized();
   }
 }
 
@@ -99,6 +150,7 @@ ReferenceGait ReferenceGait::LoadDeepMimic(const std::string& path) {
     throw std::runtime_error("reference gait clip '" + path + "' has fewer than 4 frames");
   }
   CloseLoop(frames);
+  CloseMirrorSeam(frames);
   return ReferenceGait(std::move(frames), duration);
 }
 

@@ -37,7 +37,20 @@ void ExoEnvironment::Reset(uint64_t seed, float* observation) {
   if (config_.assist_strength) sim_.SetAssistStrength(config_.assist_strength());
   sim_.Reset(phase);
   steps_ = 0;
+  heading_ = PelvisYaw();
   Observe(observation);
+}
+
+double ExoEnvironment::PelvisYaw() const {
+  const Eigen::Matrix3d r = sim_.PelvisRotation();
+  return std::atan2(r(1, 0), r(0, 0));
+}
+
+bool ExoEnvironment::OffHeading() {
+  if (config_.heading_limit_rad <= 0) return false;
+  const double change = std::remainder(PelvisYaw() - heading_, 2 * M_PI);
+  heading_ = std::remainder(heading_ + change * config_.sim.control_dt / config_.heading_filter_s, 2 * M_PI);
+  return std::abs(heading_) > config_.heading_limit_rad;
 }
 
 void ExoEnvironment::Observe(float* observation) {
@@ -62,7 +75,7 @@ StepResult ExoEnvironment::Step(const float* action, float* observation) {
   last_ = ComputeRewards(sim_, previous_x);
   ++steps_;
   StepResult result;
-  result.terminated = status != TickStatus::kOk;
+  result.terminated = status != TickStatus::kOk || OffHeading();
   result.reward = status == TickStatus::kNonFinite ? 0.0 : last_.Total(config_.stage);
   result.truncated = !result.terminated && steps_ >= max_steps_;
   Observe(observation);

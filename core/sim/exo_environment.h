@@ -36,6 +36,13 @@ struct ExoEnvironmentConfig {
   /// trainer fades it over a stage (StageConfig::assist_from/to); it changes only between
   /// iterations, so rollouts stay deterministic.
   std::function<double()> assist_strength;
+  /// Training only, 0 = off: the episode also ends, as a fall does, when the walking heading
+  /// leaves ±limit about +x, rad. The walking heading is the pelvis yaw low-passed over
+  /// heading_filter_s: the pelvis itself swings ±0.4 rad within a step. Not in the paper: its
+  /// r_f rewards +x progress too weakly (0.4 % of the return) to hold a heading, and an
+  /// unlimited policy walks in curves.
+  double heading_limit_rad = 0;
+  double heading_filter_s = 1.0;  ///< time constant of the walking heading, s
 };
 
 /// Environment implementation; one per rollout worker thread.
@@ -53,6 +60,8 @@ class ExoEnvironment final : public Environment {
 
  private:
   void Observe(float* observation);
+  double PelvisYaw() const;
+  bool OffHeading();  // updates heading_; true when it is beyond heading_limit_rad
 
   ExoEnvironmentConfig config_;
   ExoSimulation sim_;
@@ -61,6 +70,7 @@ class ExoEnvironment final : public Environment {
   RobotState state_;
   RewardTerms last_;
   int steps_ = 0, max_steps_ = 0;
+  double heading_ = 0;  // walking heading, rad
 };
 
 }  // namespace exo

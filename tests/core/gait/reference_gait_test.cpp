@@ -1,5 +1,6 @@
 #include <QtTest>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/gait/normative_gait.h"
@@ -55,6 +56,31 @@ class ReferenceGaitTest : public QObject {
       QVERIFY(std::abs(a.q[j] - c.q[j]) < 1e-12);
       QVERIFY(std::abs(a.qd[j] - b.qd[j]) < 1e-3);
     }
+  }
+
+  // the clip is a half cycle and its mirror, which do not meet: before CloseMirrorSeam, frame 19
+  // had 0.50 rad of second difference at the left shoulder, 0.18 at the left hip, 0.12 at the
+  // chest twist, and the pelvis yaw jumped 0.12 rad. Now no frame stands out from the others.
+  void hasNoJumpAtTheMirrorSeam() {
+    const auto g = ReferenceGait::LoadDeepMimic(kClip);
+    const auto& f = g.Frames();
+    const int n = static_cast<int>(f.size()) - 1;  // frame n repeats frame 0
+    auto at = [&](int i) -> const GaitFrame& { return f[((i % n) + n) % n]; };
+    auto yaw = [](const GaitFrame& k) {
+      const Eigen::Matrix3d r = k.root_quat.toRotationMatrix();
+      return std::atan2(r(1, 0), r(0, 0));
+    };
+    std::vector<double> bend(n);  // per frame: sum over the joints of |second difference|
+    double worst_yaw = 0;
+    for (int i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < kJointCount; ++j) bend[i] += std::abs(at(i + 1).q[j] - 2 * at(i).q[j] + at(i - 1).q[j]);
+      worst_yaw = std::max(worst_yaw, std::abs(yaw(at(i + 1)) - 2 * yaw(at(i)) + yaw(at(i - 1))));
+    }
+    std::vector<double> sorted = bend;
+    std::sort(sorted.begin(), sorted.end());
+    const double worst = sorted.back(), median = sorted[n / 2];
+    QVERIFY2(worst < 3 * median, qPrintable(QString("a frame bends %1 rad, the median %2").arg(worst).arg(median)));
+    QVERIFY2(worst_yaw < 0.03, qPrintable(QString("pelvis yaw second difference %1 rad").arg(worst_yaw)));
   }
 
   void velocityIsTheDerivative() {

@@ -19,6 +19,7 @@ namespace {
 
 struct Pooled {
   double samples = 0, falls = 0, distance = 0, speed = 0, cycles = 0, seconds = 0;
+  double safety_stops = 0;  // episodes the safety supervisor ended (a fault, not a fall)
   std::array<double, 5> support{};
   std::array<double, 4> tracking{};
   int falls_with_b0 = 0;
@@ -65,6 +66,7 @@ int Evaluate(const std::vector<std::string>& argv) {
       const double n = static_cast<double>(m.samples);
       p.samples += n;
       p.falls += r.fell ? 1 : 0;
+      p.safety_stops += r.outcome == SessionOutcome::kFault ? 1 : 0;
       p.distance += m.distance_m;
       p.speed += m.mean_speed_mps;
       p.cycles += r.touchdowns;
@@ -78,6 +80,7 @@ int Evaluate(const std::vector<std::string>& argv) {
         p.samples_upright += n;
       }
       per_episode.push_back({{"start_phase", o.session.start_phase}, {"fell", r.fell},
+                             {"outcome", SessionOutcomeName(r.outcome)},
                              {"seconds", r.seconds_simulated}, {"distance_m", m.distance_m}});
     }
   } catch (const std::invalid_argument& e) {
@@ -90,6 +93,7 @@ int Evaluate(const std::vector<std::string>& argv) {
   j["seed"] = seed;
   j["assist"] = o.sim.assist.strength;
   j["fall_rate"] = p.falls / episodes;
+  j["safety_stop_rate"] = p.safety_stops / episodes;
   j["mean_distance_m"] = p.distance / episodes;
   j["mean_speed_mps"] = p.speed / episodes;
   j["gait_cycles_mean"] = p.cycles / episodes;

@@ -151,6 +151,18 @@ class CliTest : public QObject {
       QVERIFY2(IsNumber(j[k]), k);
     }
     QVERIFY(j["fall_rate"].toDouble() >= 0 && j["fall_rate"].toDouble() <= 1);
+    // each episode says how it ended; a safety stop is counted apart from the falls
+    const QJsonArray episodes = j["per_episode"].toArray();
+    QCOMPARE(episodes.size(), 2);
+    int fallen = 0, stopped = 0;
+    for (const QJsonValue& e : episodes) {
+      const QString outcome = e.toObject()["outcome"].toString();
+      QVERIFY2(outcome == "completed" || outcome == "fallen" || outcome == "fault", qPrintable(outcome));
+      fallen += outcome == "fallen";
+      stopped += outcome == "fault";
+    }
+    QCOMPARE(j["fall_rate"].toDouble(), fallen / 2.0);
+    QCOMPARE(j["safety_stop_rate"].toDouble(), stopped / 2.0);
     QCOMPARE(j["tracking_error_rad"].toObject().size(), 4);
     QCOMPARE(j["zmp_support_pct"].toObject().size(), 5);
     const QJsonObject c = j["compliance"].toObject();

@@ -3,7 +3,8 @@
 // --assist A: the training assist at strength A (SimConfig::assist), to see how far a policy is
 // from walking alone; never part of a figure (default 0).
 // Deterministic controller, episodes from seeded random initial phases on flat ground, plus the
-// compliance check of §5.3 (resources/protocols/compliance_check.json: 40 N on the right thigh).
+// compliance check of §5.3 (resources/protocols/compliance_check.json: 40 N on the right thigh)
+// from phase 0 ("compliance"), and the same check from 8 start phases ("compliance_trials").
 
 #include <cmath>
 #include <iostream>
@@ -36,6 +37,38 @@ bool BZeroBeforeFall(const std::vector<Sample>& s) {
   }
   return false;
 }
+
+// One §5.3 compliance trial: the 40 N of resources/protocols/compliance_check.json on the right
+// thigh at `at_s`, from `phase`; the force curve over 3 s and when it first fell below 10 N.
+struct ComplianceTrial {
+  double applied_at_s = -1, time_to_below_s = -1;  // -1: never
+  bool fell = false;
+  nlohmann::json curve = nlohmann::json::array();  // [time s, force N]
+};
+
+constexpr int kComplianceTrials = 8;
+
+ComplianceTrial RunComplianceTrial(app::SimulatedSessionOptions c, std::shared_ptr<const ReferenceGait> gait,
+                                   double phase, double at_s) {
+  c.session.start_phase = phase;
+  c.session.duration_s = std::min(c.session.duration_s, at_s + 4.0);
+  c.protocol = Protocol::Load(std::string(EXO_RESOURCE_DIR) + "/protocols/compliance_check.json");
+  c.protocol->events.at(0).at_lo_s = c.protocol->events.at(0).at_hi_s = at_s;
+  const app::SimulatedSessionResult r = app::RunSimulatedSession(c, std::move(gait));
+  ComplianceTrial t;
+  t.fell = r.fell;
+  double below = -1;
+  for (const Sample& s : r.samples) {
+    if (t.applied_at_s < 0 && (s.flags & kSamplePerturbed)) t.applied_at_s = s.time_s;
+    if (t.applied_at_s < 0) continue;
+    if (s.time_s <= t.applied_at_s + 3.0) t.curve.push_back({s.time_s, s.force_n});
+    if (below < 0 && s.time_s > t.applied_at_s && s.force_n < 10.0) below = s.time_s;
+  }
+  if (t.applied_at_s >= 0 && below >= 0 && below <= t.applied_at_s + 3.0) t.time_to_below_s = below - t.applied_at_s;
+  return t;
+}
+
+nlohmann::json TimeJson(double t) { return t >= 0 ? nlohmann::json(t) : nlohmann::json(); }
 
 }  // namespace
 
@@ -113,25 +146,26 @@ int Evaluate(const std::vector<std::string>& argv) {
   // §5.3 compliance check: 40 N at 2 s (--compliance-at) on the right thigh, from phase 0; an
   // earlier instant compares policies that do not stay up for 2 s
   const double compliance_at = args.Number("compliance-at", 2.0, 0.1, 5.0);
-  app::SimulatedSessionOptions c = o;
-  c.session.start_phase = 0;
-  c.session.duration_s = std::min(o.session.duration_s, compliance_at + 4.0);
-  c.protocol = Protocol::Load(std::string(EXO_RESOURCE_DIR) + "/protocols/compliance_check.json");
-  c.protocol->events.at(0).at_lo_s = c.protocol->events.at(0).at_hi_s = compliance_at;
-  const app::SimulatedSessionResult cr = app::RunSimulatedSession(c, gait);
-  nlohmann::json curve = nlohmann::json::array();
-  double start = -1, below = -1;
-  for (const Sample& s : cr.samples) {
-    if (start < 0 && (s.flags & kSamplePerturbed)) start = s.time_s;
-    if (start >= 0 && s.time_s <= start + 3.0) curve.push_back({s.time_s, s.force_n});
-    if (start >= 0 && below < 0 && s.time_s > start && s.force_n < 10.0) below = s.time_s;
-  }
+  const ComplianceTrial check = RunComplianceTrial(o, gait, 0.0, compliance_at);
   j["compliance"] = {{"initial_force_n", 40.0},
                      {"leg", "right_thigh"},
-                     {"applied_at_s", start},
-                     {"fell", cr.fell},
-                     {"time_to_below_10n_s", (start >= 0 && below >= 0) ? nlohmann::json(below - start) : nlohmann::json()},
-                     {"force_curve", curve}};
+                     {"applied_at_s", check.applied_at_s},
+                     {"fell", check.fell},
+                     {"time_to_below_10n_s", TimeJson(check.time_to_below_s)},
+                     {"force_curve", check.curve}};
+  // one trial depends on where in the gait the force lands: the same check from 8 phases
+  nlohmann::json times = nlohmann::json::array();
+  int met = 0;
+  double sum = 0;
+  for (int k = 0; k < kComplianceTrials; ++k) {
+    const ComplianceTrial t = RunComplianceTrial(o, gait, static_cast<double>(k) / kComplianceTrials, compliance_at);
+    times.push_back(TimeJson(t.time_to_below_s));
+    if (t.time_to_below_s >= 0) ++met, sum += t.time_to_below_s;
+  }
+  j["compliance_trials"] = {{"start_phases", kComplianceTrials},
+                            {"below_10n_within_3s", met},
+                            {"mean_time_to_below_10n_s", met > 0 ? nlohmann::json(sum / met) : nlohmann::json()},
+                            {"time_to_below_10n_s", times}};
   if (args.Flag("json")) {
     std::cout << j.dump() << "\n";
   } else {

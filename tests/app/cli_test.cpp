@@ -173,6 +173,19 @@ class CliTest : public QObject {
     const QJsonArray curve = c["force_curve"].toArray();
     QVERIFY(!curve.isEmpty());
     QVERIFY2(curve[0].toArray()[1].toDouble() > 10, "the first force of the curve is below 10 N");
+    // the same check from 8 start phases: the count and the mean agree with the times listed
+    const QJsonObject trials = j["compliance_trials"].toObject();
+    QCOMPARE(trials["start_phases"].toInt(), 8);
+    const QJsonArray times = trials["time_to_below_10n_s"].toArray();
+    QCOMPARE(times.size(), 8);
+    int met = 0;
+    for (const QJsonValue& t : times) {
+      if (t.isNull()) continue;
+      ++met;
+      QVERIFY(t.toDouble() > 0 && t.toDouble() <= 3.0);
+    }
+    QCOMPARE(trials["below_10n_within_3s"].toInt(), met);
+    QCOMPARE(trials["mean_time_to_below_10n_s"].isNull(), met == 0);
   }
 
   void framesAreWrittenAsPng() {

@@ -38,6 +38,7 @@ void ExoEnvironment::Reset(uint64_t seed, float* observation) {
   sim_.Reset(phase);
   steps_ = 0;
   heading_ = PelvisYaw();
+  speed_ = sim_.Gait().Speed();
   Observe(observation);
 }
 
@@ -46,11 +47,12 @@ double ExoEnvironment::PelvisYaw() const {
   return std::atan2(r(1, 0), r(0, 0));
 }
 
-bool ExoEnvironment::OffHeading() {
-  if (config_.heading_limit_rad <= 0) return false;
-  const double change = std::remainder(PelvisYaw() - heading_, 2 * M_PI);
-  heading_ = std::remainder(heading_ + change * config_.sim.control_dt / config_.heading_filter_s, 2 * M_PI);
-  return std::abs(heading_) > config_.heading_limit_rad;
+bool ExoEnvironment::OffCourse() {
+  const double a = config_.sim.control_dt / config_.course_filter_s;
+  heading_ = std::remainder(heading_ + a * std::remainder(PelvisYaw() - heading_, 2 * M_PI), 2 * M_PI);
+  speed_ += a * (sim_.PelvisVelocity().x() - speed_);
+  return (config_.heading_limit_rad > 0 && std::abs(heading_) > config_.heading_limit_rad) ||
+         (config_.min_speed_mps > 0 && speed_ < config_.min_speed_mps);
 }
 
 void ExoEnvironment::Observe(float* observation) {
@@ -75,7 +77,7 @@ StepResult ExoEnvironment::Step(const float* action, float* observation) {
   last_ = ComputeRewards(sim_, previous_x);
   ++steps_;
   StepResult result;
-  result.terminated = status != TickStatus::kOk || OffHeading();
+  result.terminated = status != TickStatus::kOk || OffCourse();
   result.reward = status == TickStatus::kNonFinite ? 0.0 : last_.Total(config_.stage);
   result.truncated = !result.terminated && steps_ >= max_steps_;
   Observe(observation);

@@ -36,13 +36,16 @@ struct ExoEnvironmentConfig {
   /// trainer fades it over a stage (StageConfig::assist_from/to); it changes only between
   /// iterations, so rollouts stay deterministic.
   std::function<double()> assist_strength;
-  /// Training only, 0 = off: the episode also ends, as a fall does, when the walking heading
-  /// leaves ±limit about +x, rad. The walking heading is the pelvis yaw low-passed over
-  /// heading_filter_s: the pelvis itself swings ±0.4 rad within a step. Not in the paper: its
-  /// r_f rewards +x progress too weakly (0.4 % of the return) to hold a heading, and an
-  /// unlimited policy walks in curves.
-  double heading_limit_rad = 0;
-  double heading_filter_s = 1.0;  ///< time constant of the walking heading, s
+  /// Training only: the course the walk must keep, or the episode ends as a fall does. The
+  /// walking heading and speed are the pelvis yaw and +x velocity low-passed over
+  /// course_filter_s (the pelvis swings ±0.4 rad within a step); they start at the reset's yaw
+  /// and at the reference's speed. Not in the paper: its r_f is 0.4 % of the return, too weak
+  /// to hold a heading (an unlimited policy walks in curves), and its progress reward r_b
+  /// needs b = 1, which the walk rarely has (model card), so a stage-4 policy learns to step
+  /// in place under the interaction forces.
+  double heading_limit_rad = 0;  ///< end beyond ±this heading about +x, rad; 0 = off
+  double min_speed_mps = 0;      ///< end below this walking speed along +x, m/s; 0 = off
+  double course_filter_s = 1.0;  ///< time constant of the walking heading and speed, s
 };
 
 /// Environment implementation; one per rollout worker thread.
@@ -61,7 +64,7 @@ class ExoEnvironment final : public Environment {
  private:
   void Observe(float* observation);
   double PelvisYaw() const;
-  bool OffHeading();  // updates heading_; true when it is beyond heading_limit_rad
+  bool OffCourse();  // updates heading_ and speed_; true when either is beyond its limit
 
   ExoEnvironmentConfig config_;
   ExoSimulation sim_;
@@ -70,7 +73,7 @@ class ExoEnvironment final : public Environment {
   RobotState state_;
   RewardTerms last_;
   int steps_ = 0, max_steps_ = 0;
-  double heading_ = 0;  // walking heading, rad
+  double heading_ = 0, speed_ = 0;  // walking heading (rad) and speed (m/s)
 };
 
 }  // namespace exo

@@ -402,23 +402,33 @@ class EnvironmentTest : public QObject {
     }
   }
 
-  // training only: a walking heading (the pelvis yaw, low-passed) beyond the limit ends the
-  // episode as a fall does; the heading starts at the pelvis yaw of the reset
-  void headingLimitEndsTheEpisode() {
+  // training only: a walking heading (the pelvis yaw, low-passed) beyond its limit, or a walking
+  // speed below its floor, ends the episode as a fall does. The heading starts at the reset's
+  // pelvis yaw (0.3 rad here), the speed at the reference's (0: it stands).
+  void courseEndsTheEpisode_data() {
+    QTest::addColumn<double>("heading_limit");
+    QTest::addColumn<double>("min_speed");
+    QTest::addColumn<bool>("ends");
+    QTest::newRow("off") << 0.0 << 0.0 << false;
+    QTest::newRow("heading within") << 0.4 << 0.0 << false;
+    QTest::newRow("heading beyond") << 0.2 << 0.0 << true;
+    QTest::newRow("too slow") << 0.0 << 0.3 << true;
+  }
+  void courseEndsTheEpisode() {
+    QFETCH(double, heading_limit);
+    QFETCH(double, min_speed);
+    QFETCH(bool, ends);
     std::vector<GaitFrame> frames = test::StandingGait(test::kQuietStanceLean)->Frames();
     for (GaitFrame& f : frames) f.root_quat = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
-    const auto turned = std::make_shared<const ReferenceGait>(frames, 1.0);
-    for (double limit : {0.0, 0.4, 0.2}) {
-      ExoEnvironmentConfig c = Config();
-      c.heading_limit_rad = limit;
-      ExoEnvironment env(c, turned);
-      Obs o;
-      env.Reset(1, o.data());
-      const Act zero{};
-      const StepResult r = env.Step(zero.data(), o.data());
-      QVERIFY2(r.terminated == (limit == 0.2), qPrintable(QString("limit %1").arg(limit)));
-      QVERIFY(!env.Simulation().Fallen());
-    }
+    ExoEnvironmentConfig c = Config();
+    c.heading_limit_rad = heading_limit;
+    c.min_speed_mps = min_speed;
+    ExoEnvironment env(c, std::make_shared<const ReferenceGait>(frames, 1.0));
+    Obs o;
+    env.Reset(1, o.data());
+    const Act zero{};
+    QCOMPARE(env.Step(zero.data(), o.data()).terminated, ends);
+    QVERIFY(!env.Simulation().Fallen());
   }
 
   void nonFiniteActionsCountAsZero() {

@@ -66,14 +66,14 @@ double JointJump(const std::vector<GaitFrame>& f, std::size_t k, std::size_t j) 
 // and both ramps are zero at the loop's ends, so the loop stays closed. Runs after CloseLoop.
 void CloseMirrorSeam(std::vector<GaitFrame>& frames) {
   const std::size_t n = frames.size() - 1;
-  std::vector<double> size(n + 1, 0.0);
+  std::vector<double> bend(n + 1, 0.0);  // per interval: sum of the joints' |Jump|
   for (std::size_t k = 2; k + 1 <= n; ++k) {
-    for (std::size_t j = 0; j < kJointCount; ++j) size[k] += std::abs(JointJump(frames, k, j));
+    for (std::size_t j = 0; j < kJointCount; ++j) bend[k] += std::abs(JointJump(frames, k, j));
   }
-  std::vector<double> sorted(size.begin() + 2, size.end() - 1);
+  std::vector<double> sorted(bend.begin() + 2, bend.end() - 1);
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const std::size_t k = static_cast<std::size_t>(std::max_element(size.begin(), size.end()) - size.begin());
-  if (size[k] < 4 * sorted[sorted.size() / 2]) return;
+  const std::size_t k = static_cast<std::size_t>(std::max_element(bend.begin(), bend.end()) - bend.begin());
+  if (bend[k] < 4 * sorted[sorted.size() / 2]) return;
 
   std::array<double, kJointCount> jump{};
   for (std::size_t j = 0; j < kJointCount; ++j) jump[j] = JointJump(frames, k, j);

@@ -34,8 +34,8 @@ class ShippedModelTest : public QObject {
       QVERIFY2(!r.fell, qPrintable(QString("fell after %1 s from phase %2").arg(r.seconds_simulated).arg(phase)));
       forward_m += r.metrics.distance_m / 4;
     }
-    // it walks rather than stands (it drifts off its heading, so one run may turn aside)
-    QVERIFY2(forward_m > 2.0, qPrintable(QString("%1 m forward on average").arg(forward_m)));
+    // it walks forward at the 0.5 m/s (measured: 7.4, 6.5, 7.7, 8.2 m in 10 s)
+    QVERIFY2(forward_m > 5.0, qPrintable(QString("%1 m forward on average").arg(forward_m)));
   }
 };
 

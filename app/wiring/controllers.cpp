@@ -1,11 +1,15 @@
 #include "app/wiring/controllers.h"
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
 #include "core/control/admittance_controller.h"
 #include "core/control/optimal_gait_controller.h"
 #include "core/sim/mujoco_handles.h"
+
+#include <nlohmann/json.hpp>
 
 namespace exo::app {
 
@@ -15,6 +19,24 @@ const std::vector<std::string>& ControllerNames() {
 }
 
 std::string DefaultBdmgModelPath() { return std::string(EXO_MODELS_DIR) + "/bdmg/bdmg.policy"; }
+
+std::optional<std::string> UninformativeNote(const std::string& metadata, const std::string& what) {
+  nlohmann::json test;
+  try {
+    test = nlohmann::json::parse(metadata).at("test");
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;  // no held-out figures recorded: nothing to judge by
+  }
+  const double tp = test.value("tp", 0.0), fp = test.value("fp", 0.0), tn = test.value("tn", 0.0),
+               fn = test.value("fn", 0.0), n = tp + fp + tn + fn;
+  if (n <= 0) return std::nullopt;
+  const double accuracy = (tp + tn) / n, majority = std::max(tp + fn, tn + fp) / n;
+  if (accuracy > majority + kInformativeMargin) return std::nullopt;
+  char text[96];
+  std::snprintf(text, sizeof text, "%s check off: held-out accuracy %.2f%%, majority class %.2f%%",
+                what.c_str(), 100 * accuracy, 100 * majority);
+  return std::string(text);
+}
 
 namespace {
 
@@ -35,8 +57,13 @@ std::unique_ptr<Controller> MakeOptimalController(std::shared_ptr<BdmgPolicy> po
   auto corrector = load(dir + "/corrector/corrector.model", SupervisedModel::Kind::kCorrector,
                         "exobalance-cli corrector train");
   auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
+  OptimalGaitOptions options;
+  if (auto note = UninformativeNote(balance->metadata(), "balance")) {
+    options.balance_threshold = 0;
+    options.note = *note;
+  }
   return std::make_unique<OptimalGaitController>(std::move(policy), std::move(gait), std::move(balance),
-                                                 std::move(compliance), std::move(corrector));
+                                                 std::move(compliance), std::move(corrector), options);
 }
 
 }  // namespace

@@ -47,6 +47,9 @@ class Controller {
   virtual std::string_view Name() const = 0;
   /// Called before a session starts (not on the control thread).
   virtual void Reset() {}
+  /// A remark for the session record, written as an info event at the first tick (what this
+  /// controller's configuration leaves out, e.g. a check that is off); empty for none. Any thread.
+  virtual std::string_view Note() const { return {}; }
   virtual ControlStatus Compute(const ControlInput& in, JointTargets* targets,
                                 uint32_t* flags) noexcept = 0;
 };

@@ -95,7 +95,8 @@ OptimalGaitController::OptimalGaitController(std::shared_ptr<BdmgPolicy> policy,
     : policy_(std::move(policy)),
       gait_(std::move(gait)),
       recognizer_(std::move(balance), std::move(compliance), options.balance_threshold),
-      corrector_(std::move(corrector)) {
+      corrector_(std::move(corrector)),
+      note_(std::move(options.note)) {
   if (!policy_) throw std::invalid_argument("optimal gait controller: no BDMG policy");
   if (!gait_) throw std::invalid_argument("optimal gait controller: no reference gait");
 }

@@ -6,6 +6,8 @@
 // that the system is balanced at the next step and, from M_S + X, the interaction force at the
 // next step (core/control/recognizer_input.h). The command is abnormal when
 //   P(balanced) < balance_threshold    or    PredictedOverload(predicted force, segment).
+// balance_threshold 0 leaves the balance check out (app/wiring does so for a balance network no
+// better than its majority class, and Note() tells the session record).
 // An abnormal command is replaced by the corrector's Z (a network forward of M_B, M_S, X, Y,
 // distilled from the offline PSO of §4.1), clamped to §4.1's search box Ω between X and the
 // reference's extreme point Y. Flags: kControlAbnormal on every flagged tick, kControlCorrected
@@ -72,7 +74,8 @@ class AbnormalCommandCorrector {
 
 /// Settings of the optimal gait controller.
 struct OptimalGaitOptions {
-  double balance_threshold = 0.5;  ///< flag when P(balanced) is below this
+  double balance_threshold = 0.5;  ///< flag when P(balanced) is below this; 0 = balance check off
+  std::string note;                ///< Controller::Note(), e.g. why the balance check is off
 };
 
 /// BDMG + recognizer + corrector as a Controller ("optimal"). Construct off the control thread
@@ -87,6 +90,7 @@ class OptimalGaitController final : public Controller {
                         std::shared_ptr<const SupervisedModel> corrector,
                         OptimalGaitOptions options = {});
   std::string_view Name() const override { return "optimal"; }
+  std::string_view Note() const override { return note_; }
   ControlStatus Compute(const ControlInput& in, JointTargets* targets,
                         uint32_t* flags) noexcept override;
 
@@ -104,6 +108,7 @@ class OptimalGaitController final : public Controller {
   RecognizerInput input_;
   RecognizerVerdict verdict_;
   std::array<double, kExoJointCount> z_{};
+  std::string note_;
 };
 
 /// Loads a model file with the expectations of `kind` under spec kRecognizerSpecVersion.

@@ -141,6 +141,9 @@ bool SessionRunner::Tick() {
   BuildObservation(state_, reference_, phase, observation_.data());
   const ControlInput in{state_, reference_, phase, observation_.data(), dt_};
 
+  if (ticks_ == 0 && !controller_.Note().empty()) {
+    Emit(SessionEvent::Make(state_.time_s, EventType::kInfo, controller_.Note()));
+  }
   uint32_t control_flags = 0;
   bool hold = paused_;
   SafetyVerdict verdict;

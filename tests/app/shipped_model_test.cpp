@@ -1,7 +1,8 @@
 // The shipped BDMG (models/bdmg/bdmg.policy) loads against the code's observation spec and walks
 // 10 s without falling from four phases of the gait (the issue's guard against environment or
 // spec changes that would silently break it), on the default ground (SimConfig::friction, the
-// curriculum's last stages).
+// curriculum's last stages). And what the shipped recognizer's figures mean for the optimal
+// controller.
 
 #include <QtTest>
 
@@ -19,6 +20,21 @@ class ShippedModelTest : public QObject {
     QCOMPARE(set.policy->Model().observation_spec_version(), kObservationSpecVersion);
     QCOMPARE(set.policy->Model().ObservationSize(), static_cast<int>(kObservationSize));
     QCOMPARE(set.policy->Model().ActionSize(), static_cast<int>(kActionSize));
+  }
+
+  // a prediction network no better than its majority class on its own held-out set drives no
+  // corrections: the optimal controller leaves its check out and says so in the record
+  void uninformativeNetworksAreNoted() {
+    QVERIFY(!app::UninformativeNote(R"({"test": {"tp": 50, "fp": 5, "tn": 40, "fn": 5}})", "balance"));
+    QVERIFY(!app::UninformativeNote("{}", "balance"));  // no figures: nothing to judge by
+    const auto note = app::UninformativeNote(R"({"test": {"tp": 99, "fp": 1, "tn": 0, "fn": 0}})", "balance");
+    QVERIFY(note.has_value());
+    QCOMPARE(QString::fromStdString(*note),
+             QStringLiteral("balance check off: held-out accuracy 99.00%, majority class 99.00%"));
+    // the shipped balance network (b is almost always 0, models/recognizer) is such a network
+    const app::ControllerSet set = app::MakeControllers("optimal", std::nullopt);
+    QVERIFY2(std::string(set.controller->Note()).starts_with("balance check off"),
+             std::string(set.controller->Note()).c_str());
   }
 
   void walksTenSecondsFromFourPhases() {

@@ -384,6 +384,37 @@ class OptimalGaitControllerTest : public QObject {
       QVERIFY(s.flags & kSampleCorrected);
     }
   }
+
+  // balance threshold 0 leaves the balance check out (the wiring does this for a network no
+  // better than its majority class); the controller's note opens the session record
+  void balanceCheckOffIsNotedAndFlagsNothing() {
+    Tick tick;
+    tick.state.time_s = 0;
+    StillBackend backend(tick.state);
+    auto policy = Policy();
+    BdmgWearer wearer(policy);
+    OptimalGaitOptions options;
+    options.balance_threshold = 0;
+    options.note = "balance check off: test";
+    OptimalGaitController c(policy, Gait(), Balance(false), Compliance(0), Corrector({0, 0, 0, 0}), options);
+    EventLog log;
+    SessionConfig config;
+    config.duration_s = 0.2;
+    config.start_phase = tick.phase;
+    SessionRunner runner(config, backend, wearer, c, Gait(), {&log}, nullptr);
+    QCOMPARE(runner.Run(), SessionOutcome::kCompleted);
+    int abnormal = 0, notes = 0;
+    for (const SessionEvent& e : log.events) {
+      abnormal += e.type == EventType::kAbnormalCommand ? 1 : 0;
+      if (e.type == EventType::kInfo && e.Message() == "balance check off: test") {
+        ++notes;
+        QCOMPARE(e.time_s, 0.0);
+      }
+    }
+    QCOMPARE(abnormal, 0);
+    QCOMPARE(notes, 1);
+    QVERIFY(!c.LastVerdict().imbalance);
+  }
 };
 
 }  // namespace exo

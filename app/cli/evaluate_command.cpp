@@ -5,6 +5,7 @@
 // Deterministic controller, episodes from seeded random initial phases on flat ground, plus the
 // compliance check of §5.3 (resources/protocols/compliance_check.json: 40 N on the right thigh)
 // from phase 0 ("compliance"), and the same check from 8 start phases ("compliance_trials").
+// A time to below 10 N is counted within the 3 s of the force curve; null if it takes longer.
 
 #include <cmath>
 #include <iostream>
@@ -160,7 +161,10 @@ int Evaluate(const std::vector<std::string>& argv) {
   for (int k = 0; k < kComplianceTrials; ++k) {
     const ComplianceTrial t = RunComplianceTrial(o, gait, static_cast<double>(k) / kComplianceTrials, compliance_at);
     times.push_back(TimeJson(t.time_to_below_s));
-    if (t.time_to_below_s >= 0) ++met, sum += t.time_to_below_s;
+    if (t.time_to_below_s >= 0) {
+      ++met;
+      sum += t.time_to_below_s;
+    }
   }
   j["compliance_trials"] = {{"start_phases", kComplianceTrials},
                             {"below_10n_within_3s", met},

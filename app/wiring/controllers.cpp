@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "core/control/admittance_controller.h"
 #include "core/control/optimal_gait_controller.h"
 #include "core/sim/mujoco_handles.h"
-
-#include <nlohmann/json.hpp>
 
 namespace exo::app {
 

@@ -394,16 +394,17 @@ std::vector<CorrectionRecord> ProcessDatabase::LoadCorrections() const {
 }
 
 std::vector<ProcessSourceSummary> ProcessDatabase::Summary() const {
-  // AtOrAboveTolerance of core/control/recognizer_input.h: from 180 N on thighs, 65 N on shanks,
-  // less its 0.01 N resolution
+  // OverloadNext (AtOrAboveTolerance of core/control/recognizer_input.h), thighs ?1, shanks ?2
   Statement s = Prepare(R"sql(
     SELECT r.source, count(DISTINCT r.id), count(DISTINCT t.run_id || ':' || t.episode), count(*),
       sum((t.sets & 1) != 0), sum((t.sets & 1) != 0 AND t.balanced_next = 0),
       sum((t.sets & 2) != 0),
-      sum((t.sets & 2) != 0 AND ((t.force_leg_next IN (0, 1) AND t.force_next_n >= 179.99) OR
-                                  (t.force_leg_next IN (2, 3) AND t.force_next_n >= 64.99))),
+      sum((t.sets & 2) != 0 AND ((t.force_leg_next IN (0, 1) AND t.force_next_n >= ?1) OR
+                                  (t.force_leg_next IN (2, 3) AND t.force_next_n >= ?2))),
       sum((t.sets & 2) != 0 AND t.force_leg >= 0)
     FROM transitions t JOIN dataset_runs r ON r.id = t.run_id GROUP BY r.source ORDER BY r.source)sql");
+  s.Bind(1, ComplianceToleranceN(ForceLeg::kRightThigh) - kForceResolutionN);
+  s.Bind(2, ComplianceToleranceN(ForceLeg::kRightShank) - kForceResolutionN);
   std::vector<ProcessSourceSummary> out;
   while (s.Step()) {
     ProcessSourceSummary m;

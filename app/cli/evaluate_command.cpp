@@ -49,12 +49,11 @@ struct ComplianceTrial {
 
 constexpr int kComplianceTrials = 8;
 
+// `c` carries the compliance protocol, its event moved to `at_s`.
 ComplianceTrial RunComplianceTrial(app::SimulatedSessionOptions c, std::shared_ptr<const ReferenceGait> gait,
                                    double phase, double at_s) {
   c.session.start_phase = phase;
   c.session.duration_s = std::min(c.session.duration_s, at_s + 4.0);
-  c.protocol = Protocol::Load(std::string(EXO_RESOURCE_DIR) + "/protocols/compliance_check.json");
-  c.protocol->events.at(0).at_lo_s = c.protocol->events.at(0).at_hi_s = at_s;
   const app::SimulatedSessionResult r = app::RunSimulatedSession(c, std::move(gait));
   ComplianceTrial t;
   t.fell = r.fell;
@@ -147,7 +146,10 @@ int Evaluate(const std::vector<std::string>& argv) {
   // §5.3 compliance check: 40 N at 2 s (--compliance-at) on the right thigh, from phase 0; an
   // earlier instant compares policies that do not stay up for 2 s
   const double compliance_at = args.Number("compliance-at", 2.0, 0.1, 5.0);
-  const ComplianceTrial check = RunComplianceTrial(o, gait, 0.0, compliance_at);
+  app::SimulatedSessionOptions c = o;
+  c.protocol = Protocol::Load(std::string(EXO_RESOURCE_DIR) + "/protocols/compliance_check.json");
+  c.protocol->events.at(0).at_lo_s = c.protocol->events.at(0).at_hi_s = compliance_at;
+  const ComplianceTrial check = RunComplianceTrial(c, gait, 0.0, compliance_at);
   j["compliance"] = {{"initial_force_n", 40.0},
                      {"leg", "right_thigh"},
                      {"applied_at_s", check.applied_at_s},
@@ -159,7 +161,7 @@ int Evaluate(const std::vector<std::string>& argv) {
   int met = 0;
   double sum = 0;
   for (int k = 0; k < kComplianceTrials; ++k) {
-    const ComplianceTrial t = RunComplianceTrial(o, gait, static_cast<double>(k) / kComplianceTrials, compliance_at);
+    const ComplianceTrial t = RunComplianceTrial(c, gait, static_cast<double>(k) / kComplianceTrials, compliance_at);
     times.push_back(TimeJson(t.time_to_below_s));
     if (t.time_to_below_s >= 0) {
       ++met;

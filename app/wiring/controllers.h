@@ -36,9 +36,10 @@ inline constexpr double kInformativeMargin = 0.005;
 
 /// If a prediction network's held-out figures (its `metadata` JSON's "test": tp, fp, tn, fn)
 /// are no better than always answering its majority class, the session-record note that its
-/// `what` check is off; otherwise (or without figures) nothing. The optimal controller then leaves that check out:
-/// a balance network trained where b is almost always 0 calls every command imbalanced, and
-/// flagging on it would replace every BDMG command (models/recognizer/MODEL_CARD.md).
+/// `what` check is off; otherwise (or without figures) nothing. The optimal controller then
+/// leaves that check out: a balance network trained where b is almost always 0 calls every
+/// command imbalanced, and flagging on it would replace every BDMG command
+/// (models/recognizer/MODEL_CARD.md).
 std::optional<std::string> UninformativeNote(const std::string& metadata, const std::string& what);
 
 /// Builds `name` ("position", "bdmg", ...). `model_path` overrides the BDMG model. Throws

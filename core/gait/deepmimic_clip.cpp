@@ -31,21 +31,35 @@ void ToHinges(const Eigen::Quaterniond& q, double* abc) {
   abc[2] = std::atan2(-r(0, 1), r(0, 0));
 }
 
+// A correction of the clip's channels that the seam closers spread over frames: joints, root
+// lateral and vertical position, root rotation (world frame).
+struct Correction {
+  std::array<double, kJointCount> q{};
+  Eigen::Vector2d pos_yz = Eigen::Vector2d::Zero();
+  Eigen::Quaterniond rot = Eigen::Quaterniond::Identity();
+};
+
+// Adds the share w (any sign) of `c` to frame `f`.
+void AddShare(GaitFrame& f, double w, const Correction& c) {
+  for (std::size_t j = 0; j < kJointCount; ++j) f.q[j] += w * c.q[j];
+  f.root_pos.y() += w * c.pos_yz[0];
+  f.root_pos.z() += w * c.pos_yz[1];
+  const Eigen::Quaterniond part = Eigen::Quaterniond::Identity().slerp(std::abs(w), c.rot);
+  f.root_quat = ((w >= 0 ? part : part.conjugate()) * f.root_quat).normalized();
+}
+
 // The clip's last frame does not repeat the first exactly (up to 0.24 rad at a shoulder, 0.06 rad
 // at the legs, and a small yaw drift): spread that closure error linearly over the cycle, so the
 // loop has no jump and the clip's shape is kept.
 void CloseLoop(std::vector<GaitFrame>& frames) {
   const std::size_t n = frames.size() - 1;
-  const GaitFrame first = frames.front(), last = frames.back();
-  const Eigen::Quaterniond rot_error = first.root_quat * last.root_quat.conjugate();
-  for (std::size_t i = 1; i <= n; ++i) {
-    const double w = static_cast<double>(i) / n;
-    for (std::size_t j = 0; j < kJointCount; ++j) frames[i].q[j] += w * (first.q[j] - last.q[j]);
-    frames[i].root_pos.y() += w * (first.root_pos.y() - last.root_pos.y());
-    frames[i].root_pos.z() += w * (first.root_pos.z() - last.root_pos.z());
-    frames[i].root_quat =
-        (Eigen::Quaterniond::Identity().slerp(w, rot_error) * frames[i].root_quat).normalized();
-  }
+  const GaitFrame& first = frames.front();
+  const GaitFrame& last = frames.back();
+  Correction error;
+  for (std::size_t j = 0; j < kJointCount; ++j) error.q[j] = first.q[j] - last.q[j];
+  error.pos_yz = first.root_pos.tail<2>() - last.root_pos.tail<2>();
+  error.rot = first.root_quat * last.root_quat.conjugate();
+  for (std::size_t i = 1; i <= n; ++i) AddShare(frames[i], static_cast<double>(i) / n, error);
 }
 
 // Change of a channel across interval k (frames k-1 -> k) beyond what its neighbours' changes
@@ -75,26 +89,20 @@ void CloseMirrorSeam(std::vector<GaitFrame>& frames) {
   const std::size_t k = static_cast<std::size_t>(std::max_element(bend.begin(), bend.end()) - bend.begin());
   if (bend[k] < 4 * sorted[sorted.size() / 2]) return;
 
-  std::array<double, kJointCount> jump{};
-  for (std::size_t j = 0; j < kJointCount; ++j) jump[j] = JointJump(frames, k, j);
-  Eigen::Vector2d pos_jump;
+  Correction jump;
+  for (std::size_t j = 0; j < kJointCount; ++j) jump.q[j] = JointJump(frames, k, j);
   for (int a = 1; a <= 2; ++a) {
-    pos_jump[a - 1] = Jump(frames[k - 2].root_pos[a], frames[k - 1].root_pos[a],
-                           frames[k].root_pos[a], frames[k + 1].root_pos[a]);
+    jump.pos_yz[a - 1] = Jump(frames[k - 2].root_pos[a], frames[k - 1].root_pos[a],
+                              frames[k].root_pos[a], frames[k + 1].root_pos[a]);
   }
   auto step = [&](std::size_t i) { return frames[i].root_quat * frames[i - 1].root_quat.conjugate(); };
   const Eigen::Quaterniond expected = step(k - 1).slerp(0.5, step(k + 1));
-  const Eigen::Quaterniond rot_jump = (step(k) * expected.conjugate()).normalized();
+  jump.rot = (step(k) * expected.conjugate()).normalized();
 
   for (std::size_t i = 0; i <= n; ++i) {
     // +1/2 of the jump just before the seam, -1/2 just after, 0 at both ends of the loop
     const double w = i < k ? 0.5 * i / (k - 1.0) : -0.5 * (n - i) / static_cast<double>(n - k);
-    GaitFrame& f = frames[i];
-    for (std::size_t j = 0; j < kJointCount; ++j) f.q[j] += w * jump[j];
-    f.root_pos.y() += w * pos_jump[0];
-    f.root_pos.z() += w * pos_jump[1];
-    const Eigen::Quaterniond part = Eigen::Quaterniond::Identity().slerp(std::abs(w), rot_jump);
-    f.root_quat = ((w >= 0 ? part : part.conjugate()) * f.root_quat).normalized();
+    AddShare(frames[i], w, jump);
   }
 }
 

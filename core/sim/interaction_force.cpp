@@ -81,7 +81,7 @@ void InteractionForceModel::Update(const mjData* d, double dt) {
   const double magnitude = local_force_.norm();
   if (magnitude > FMax()) local_force_ *= FMax() / magnitude;
   elapsed_ += dt;
-  if (local_force_.norm() < config_.f_min || elapsed_ >= config_.timeout_s) Stop();
+  if (magnitude < config_.f_min || elapsed_ >= config_.timeout_s) Stop();
 }
 
 void InteractionForceModel::Stop() {

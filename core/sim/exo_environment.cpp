@@ -12,13 +12,22 @@ SimConfig WithStageFriction(SimConfig sim, const StageConfig& stage) {
 
 }  // namespace
 
-RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x) {
+RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x, double balance_shaping_m) {
   RewardTerms r;
   double error = 0;
   for (std::size_t i = 0; i < kJointCount; ++i) error += std::abs(sim.JointAngle(i) - sim.Reference().q[i]);
   r.r_h = std::exp(-0.5 * error);
   r.r_f = 0.5 * (sim.PelvisPosition().x() - previous_x);
-  r.r_b = (sim.Balance().inside && r.r_f > 0.005) ? 1.0 : 0.0;
+  const BalanceState& balance = sim.Balance();
+  if (r.r_f <= 0.005) {
+    r.r_b = 0;
+  } else if (balance_shaping_m > 0) {
+    // no loaded contact: the margin is -inf, so is the reward's exponent
+    const double outside = std::max(0.0, -balance.zmp_margin);
+    r.r_b = std::exp(-(outside / balance_shaping_m) * (outside / balance_shaping_m));
+  } else {
+    r.r_b = balance.inside ? 1.0 : 0.0;
+  }
   const InteractionForceModel& f = sim.Interaction();
   const double fx = f.Magnitude(), fmax = f.FMax();
   r.r_s = fx < f.Config().f_min ? 1.0 : std::pow(std::max(0.0, (fmax - fx) / fmax), 3);
@@ -74,7 +83,7 @@ StepResult ExoEnvironment::Step(const float* action, float* observation) {
   const double previous_x = sim_.PelvisPosition().x();
   ActionToTargets(sim_.Reference(), action, &targets_);
   const TickStatus status = sim_.Step(targets_);
-  last_ = ComputeRewards(sim_, previous_x);
+  last_ = ComputeRewards(sim_, previous_x, config_.balance_shaping_m);
   ++steps_;
   StepResult result;
   result.terminated = status != TickStatus::kOk || OffCourse();

@@ -24,7 +24,11 @@ struct RewardTerms {
 };
 
 /// Computes the reward terms after a step; `previous_x` is the pelvis x before it.
-RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x);
+/// `balance_shaping_m` = 0 is the paper's binary r_b. A positive value (m) is a training
+/// decision, not in the paper: r_b = exp(-(d/σ)²) while the pelvis advances as fast, d the
+/// distance of the ZMP outside the support polygon (0 inside, so r_b = 1 where b = 1), σ this
+/// value. The binary r_b pays nothing while b = 0, which is nearly always here (model card).
+RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x, double balance_shaping_m = 0);
 
 /// Settings of the environment.
 struct ExoEnvironmentConfig {
@@ -46,6 +50,8 @@ struct ExoEnvironmentConfig {
   double heading_limit_rad = 0;  ///< end beyond ±this heading about +x, rad; 0 = off
   double min_speed_mps = 0;      ///< end below this walking speed along +x, m/s; 0 = off
   double course_filter_s = 1.0;  ///< time constant of the walking heading and speed, s
+  /// Training only: σ of the shaped r_b (ComputeRewards), m; 0 = the paper's binary r_b.
+  double balance_shaping_m = 0;
 };
 
 /// Environment implementation; one per rollout worker thread.

@@ -235,6 +235,31 @@ class EnvironmentTest : public QObject {
     QCOMPARE(ComputeRewards(sim, sim.PelvisPosition().x() - 0.05).r_b, 0.0);
   }
 
+  // --balance-shaping σ: r_b = exp(-(d/σ)²) for a ZMP d outside the polygon, 1 inside, and still
+  // nothing below the walking speed
+  void shapedBalanceReward() {
+    constexpr double kSigma = 0.05;
+    ExoSimulation standing(SimConfig{}, test::StandingGait(test::kQuietStanceLean));
+    for (int i = 0; i < 25; ++i) standing.Step(test::StandingTargets(test::kQuietStanceLean));
+    QVERIFY(standing.Balance().zmp_margin > 0);
+    QCOMPARE(ComputeRewards(standing, standing.PelvisPosition().x() - 0.02, kSigma).r_b, 1.0);
+    QCOMPARE(ComputeRewards(standing, standing.PelvisPosition().x(), kSigma).r_b, 0.0);
+
+    ExoSimulation walking(SimConfig{}, test::WalkingGait());
+    JointTargets t;
+    int guard = 0;
+    do {
+      ReferenceTargets(walking.Reference(), &t);
+      walking.Step(t);
+    } while ((walking.Balance().zmp_margin > -0.01 || walking.Balance().support_points == 0) &&
+             ++guard < 200);
+    const double d = -walking.Balance().zmp_margin;
+    QVERIFY2(d >= 0.01 && std::isfinite(d), qPrintable(QString::number(d)));
+    const double r_b = ComputeRewards(walking, walking.PelvisPosition().x() - 0.02, kSigma).r_b;
+    QVERIFY2(std::abs(r_b - std::exp(-(d / kSigma) * (d / kSigma))) < 1e-12, qPrintable(QString::number(r_b)));
+    QVERIFY(r_b < 1.0);
+  }
+
   void complianceRewardByHand_data() {
     QTest::addColumn<ForceLeg>("leg");
     QTest::addColumn<double>("f_r");

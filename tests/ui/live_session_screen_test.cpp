@@ -10,6 +10,8 @@
 #include <QSet>
 #include <QtTest>
 
+#include <limits>
+
 #include "database/patient_repository.h"
 #include "tests/ui/ui_fixture.h"
 #include "tests/ui/widget_input.h"
@@ -94,6 +96,25 @@ class LiveSessionScreenTest : public QObject {
     QVERIFY(stored.wait(30000));
     QCOMPARE(stored.takeFirst().at(0).value<ui::SessionResult>().outcome, SessionOutcome::kStopped);
     QVERIFY(child<QLabel>(live, "liveBanner")->text().contains(QStringLiteral("stopped by the operator")));
+  }
+
+  // a step's flight phase has no support polygon: the lamp said "ZMP inf cm outside" there
+  void balanceLampNamesEachState() {
+    Sample s;
+    s.support_points = 4;
+    s.zmp_margin_m = 0.023;
+    s.flags = kSampleInside;
+    QCOMPARE(ui::LiveSessionScreen::balanceText(s),
+             QStringLiteral("Balanced: ZMP inside the support polygon (margin 2.3 cm)"));
+    s.zmp_margin_m = -0.117;
+    s.flags = 0;
+    QCOMPARE(ui::LiveSessionScreen::balanceText(s),
+             QStringLiteral("OUT OF BALANCE: ZMP 11.7 cm outside the support polygon"));
+    s.support_points = 0;
+    s.zmp_margin_m = -std::numeric_limits<double>::infinity();
+    QCOMPARE(ui::LiveSessionScreen::balanceText(s), QStringLiteral("OUT OF BALANCE: no foot carries load"));
+    s.flags = kSampleFallen;
+    QCOMPARE(ui::LiveSessionScreen::balanceText(s), QStringLiteral("FALL DETECTED"));
   }
 };
 

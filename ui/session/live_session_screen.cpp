@@ -317,6 +317,18 @@ void LiveSessionScreen::onTick() {
   if (session_->loopEnded() && !loop_ended_) onLoopEnded();
 }
 
+QString LiveSessionScreen::balanceText(const Sample& s) {
+  if (s.flags & kSampleFallen) return tr("FALL DETECTED");
+  if (s.inside()) {
+    return tr("Balanced: ZMP inside the support polygon (margin %1 cm)").arg(s.zmp_margin_m * 100, 0, 'f', 1);
+  }
+  // no loaded contact point: there is no polygon to be outside of (the margin is -inf)
+  if (s.support_points == 0 || !std::isfinite(s.zmp_margin_m)) {
+    return tr("OUT OF BALANCE: no foot carries load");
+  }
+  return tr("OUT OF BALANCE: ZMP %1 cm outside the support polygon").arg(-s.zmp_margin_m * 100, 0, 'f', 1);
+}
+
 void LiveSessionScreen::updateIndicators(const SessionSnapshot& snap, std::size_t n) {
   const Sample& s = snap.sample;
   const double planned = session_->plannedDuration();
@@ -344,17 +356,12 @@ void LiveSessionScreen::updateIndicators(const SessionSnapshot& snap, std::size_
   if (snap.ticks == 0) {
     balance_->setText(tr("Balance: starting…"));
     setLamp(balance_, false, Qt::gray);
-  } else if (s.flags & kSampleFallen) {
-    balance_->setText(tr("FALL DETECTED"));
-    setLamp(balance_, true, QColor(0xb0, 0x00, 0x20));
-  } else if (s.inside()) {
-    balance_->setText(tr("Balanced: ZMP inside the support polygon (margin %1 cm)")
-                          .arg(s.zmp_margin_m * 100, 0, 'f', 1));
-    setLamp(balance_, true, QColor(0x2e, 0x7d, 0x32));
   } else {
-    balance_->setText(tr("OUT OF BALANCE: ZMP %1 cm outside the support polygon")
-                          .arg(-s.zmp_margin_m * 100, 0, 'f', 1));
-    setLamp(balance_, true, QColor(0xe6, 0x51, 0x00));
+    balance_->setText(balanceText(s));
+    const QColor colour = (s.flags & kSampleFallen) ? QColor(0xb0, 0x00, 0x20)
+                          : s.inside()              ? QColor(0x2e, 0x7d, 0x32)
+                                                    : QColor(0xe6, 0x51, 0x00);
+    setLamp(balance_, true, colour);
   }
   abnormal_->setText(tr("Abnormal command (%1)").arg(abnormal_count_));
   setLamp(abnormal_, s.time_s - latest_abnormal <= kFlagHoldS, QColor(0xe6, 0x51, 0x00));

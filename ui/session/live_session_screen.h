@@ -66,6 +66,9 @@ class LiveSessionScreen : public QWidget {
   std::optional<SessionSnapshot> currentSnapshot() const;
   /// The frame shown last (tests, screenshots).
   QImage currentFrame() const;
+  /// What the balance lamp says about sample `s`: fall, balanced with the ZMP's margin, out of
+  /// balance by how far, or no loaded foot (no support polygon). Any thread.
+  static QString balanceText(const Sample& s);
 
  signals:
   /// The control loop ended and the session is being stored.

@@ -10,5 +10,6 @@ int Simulate(const std::vector<std::string>& args);
 int Evaluate(const std::vector<std::string>& args);
 int Train(const std::vector<std::string>& args);
 int PlotTraining(const std::vector<std::string>& args);
+int ReferenceDynamicsCommand(const std::vector<std::string>& args);
 
 }  // namespace exo::cli

@@ -17,8 +17,9 @@ const char* kUsage =
     "  simulate --controller position|admittance|bdmg|optimal [--protocol FILE] [--seconds S] [--seed N]\n"
     "           [--friction F] [--frames DIR] [--json] [--model FILE] [--bws SHARE]\n"
     "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--compliance-at S] [--assist A] [--json]\n"
-    "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL]\n"
+    "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL] [--balance-shaping SIGMA]\n"
     "  plot-training --out PNG STAGE_CSV...   (reward curves of the curriculum stages, Figure 2)\n"
+    "  reference-dynamics [--hold arms,trunk,leg-frontal,root-rotation] [--samples N] [--contact-height M] [--mjcf FILE] [--json]   (the reference's own ZMP, no physics)\n"
     "  patient add --db FILE --code C --name N --birth-year Y --sex female|male|other --height-m H --weight-kg W [--thigh-m L --shank-m L --diagnosis T --affected-side left|right|both|none --notes T --by WHO --json] | patient list --db FILE [--json]\n"
     "  protocol import --db FILE --file JSON [--by WHO --json] | protocol list --db FILE [--json]\n"
     "  session run --db FILE --controller position|admittance|bdmg [--patient CODE --protocol NAME|FILE --seconds S | --cycles N --seed N --friction F --bws SHARE --phase P --by WHO --notes T --realtime --json --backend sim|can --can-plugin socketcan|virtualcan --can-interface can0 --hw-config FILE --model FILE --wearer auto|reference|bdmg] | session list --db FILE [--patient CODE --json] | session show --db FILE --id N [--json]\n"
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
       {"dataset", exo::cli::DatasetCommand}, {"recognizer", exo::cli::RecognizerCommand}, {"corrector", exo::cli::CorrectorCommand},
       {"simulate", exo::cli::Simulate}, {"evaluate", exo::cli::Evaluate}, {"train", exo::cli::Train},
       {"plot-training", exo::cli::PlotTraining},
+      {"reference-dynamics", exo::cli::ReferenceDynamicsCommand},
       {"patient", exo::cli::PatientCommand},
       {"protocol", exo::cli::ProtocolCommand},
       {"session", exo::cli::SessionCommand},

@@ -91,6 +91,29 @@ GaitState ReferenceGait::At(double phase) const {
   return st;
 }
 
+Eigen::Quaterniond ReferenceGait::SmoothRootRotation(double phase) const {
+  const int n = static_cast<int>(frames_.size()) - 1;
+  const double s = WrapPhase(phase) * n;
+  const int i1 = std::min(static_cast<int>(s), n - 1);
+  const double u = s - i1;
+  const Eigen::Quaterniond& q1 = frames_[i1].root_quat;
+  // the neighbours' rotations relative to key frame i1, as rotation vectors (world frame)
+  const auto relative = [&q1](const GaitFrame& f) {
+    const Eigen::AngleAxisd a(f.root_quat * q1.conjugate());
+    return Eigen::Vector3d(a.axis() * a.angle());
+  };
+  const Eigen::Vector3d v0 = relative(frames_[(i1 - 1 + n) % n]), v2 = relative(frames_[i1 + 1]),
+                        v3 = relative(frames_[(i1 + 2) % n]);
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) {
+    double slope;
+    CatmullRom(v0[k], 0.0, v2[k], v3[k], u, &v[k], &slope);
+  }
+  const double angle = v.norm();
+  if (angle == 0) return q1;
+  return (Eigen::Quaterniond(Eigen::AngleAxisd(angle, v / angle)) * q1).normalized();
+}
+
 Eigen::Vector3d ReferenceGait::RootAt(int i) const {
   const int n = static_cast<int>(frames_.size()) - 1;
   const int cycles = i >= 0 ? i / n : -((-i + n - 1) / n);

@@ -59,6 +59,12 @@ class ReferenceGait {
   /// State at `phase` (any real; wrapped into [0, 1)). Periodic Catmull-Rom interpolation of
   /// the key frames: positions and velocities are continuous across frames and the loop.
   GaitState At(double phase) const;
+  /// Pelvis orientation at `phase` with a continuous angular velocity: Catmull-Rom of the key
+  /// frames' rotation vectors. At() keeps DeepMimic's convention, a slerp per key-frame interval
+  /// whose angular velocity is constant within it and jumps at key frames (up to 0.8 rad/s
+  /// here); the policies were trained on its reset states. Angular momentum needs this one
+  /// (core/sim/reference_dynamics.h): the jumps are impulses.
+  Eigen::Quaterniond SmoothRootRotation(double phase) const;
   /// Joint angles only (cheaper than At), rad.
   void JointAngles(double phase, double* q) const;
 

@@ -98,6 +98,30 @@ class ReferenceGaitTest : public QObject {
     }
   }
 
+  // SmoothRootRotation passes through the key frames, and its angular velocity is continuous
+  // across them; At()'s slerp per interval jumps there by up to 0.8 rad/s
+  void smoothRootRotationIsContinuous() {
+    const auto g = ReferenceGait::LoadDeepMimic(kClip);
+    const int intervals = static_cast<int>(g.Frames().size()) - 1;
+    const double h = 1e-6 / intervals;  // phase
+    const auto rate = [&g](double from, double to) {  // world angular velocity between two phases
+      const Eigen::AngleAxisd turn(g.SmoothRootRotation(to) * g.SmoothRootRotation(from).conjugate());
+      return Eigen::Vector3d(turn.axis() * turn.angle() / ((to - from) * g.CycleDuration()));
+    };
+    double largest_jump = 0, largest_rate = 0, slerp_jump = 0;
+    for (int i = 0; i < intervals; ++i) {
+      const double knot = static_cast<double>(i) / intervals;
+      QVERIFY(g.SmoothRootRotation(knot).angularDistance(g.Frames()[i].root_quat) < 1e-9);
+      const Eigen::Vector3d before = rate(knot - 2 * h, knot - h), after = rate(knot + h, knot + 2 * h);
+      largest_jump = std::max(largest_jump, (after - before).norm());
+      largest_rate = std::max(largest_rate, after.norm());
+      slerp_jump = std::max(slerp_jump, (g.At(knot + h).root_angvel - g.At(knot - h).root_angvel).norm());
+    }
+    QVERIFY2(largest_jump < 0.01 * largest_rate,
+             qPrintable(QString("%1 rad/s against %2").arg(largest_jump).arg(largest_rate)));
+    QVERIFY2(slerp_jump > 0.1, qPrintable(QString::number(slerp_jump)));  // what this replaces
+  }
+
   void nearestPointFindsTheReference() {
     const auto g = ReferenceGait::LoadDeepMimic(kClip);
     for (double phase : {0.0, 0.25, 0.6025, 0.9}) {

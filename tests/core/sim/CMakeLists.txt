@@ -8,3 +8,4 @@ exo_add_test(b_information_test SOURCES b_information_test.cpp LIBS exo::sim LAB
 exo_add_test(environment_test SOURCES environment_test.cpp LIBS exo::sim LABELS sim)
 # replaces the global operator new and malloc: one test per executable, as everywhere
 exo_add_test(tick_allocation_test SOURCES tick_allocation_test.cpp LIBS exo::sim exo::control LABELS sim)
+exo_add_test(reference_dynamics_test SOURCES reference_dynamics_test.cpp LIBS exo::sim LABELS sim)

@@ -44,6 +44,9 @@ void ExoEnvironment::Reset(uint64_t seed, float* observation) {
   std::uniform_real_distribution<double> unit(0, 1);
   const double phase = unit(rng_) < config_.reference_start_share ? unit(rng_) : 0.0;
   if (config_.assist_strength) sim_.SetAssistStrength(config_.assist_strength());
+  if (config_.friction_low > 0) {
+    sim_.SetFriction(std::uniform_real_distribution<double>(config_.friction_low, config_.stage.friction)(rng_));
+  }
   sim_.Reset(phase);
   steps_ = 0;
   heading_ = PelvisYaw();

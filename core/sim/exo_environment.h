@@ -50,6 +50,10 @@ struct ExoEnvironmentConfig {
   double heading_limit_rad = 0;  ///< end beyond ±this heading about +x, rad; 0 = off
   double min_speed_mps = 0;      ///< end below this walking speed along +x, m/s; 0 = off
   double course_filter_s = 1.0;  ///< time constant of the walking heading and speed, s
+  /// Training only: each episode's ground friction is drawn uniformly from [friction_low, the
+  /// stage's friction]; 0 = the stage's friction. Not in the paper: a stage-4 policy trained at
+  /// 1.7 alone fell in 45 % of the episodes at 1.0 (model card).
+  double friction_low = 0;
   /// Training only: σ of the shaped r_b (ComputeRewards), m; 0 = the paper's binary r_b.
   double balance_shaping_m = 0;
 };

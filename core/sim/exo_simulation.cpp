@@ -92,7 +92,8 @@ ExoSimulation::ExoSimulation(const SimConfig& config, std::shared_ptr<const Refe
   for (int g = 0; g < m->ngeom; ++g) {
     geom_is_foot_[g] = m->geom_bodyid[g] == right_foot_body_ || m->geom_bodyid[g] == left_foot;
   }
-  m->geom_friction[3 * floor] = config_.friction;
+  floor_geom_ = floor;
+  SetFriction(config_.friction);
   total_mass_ = mj_getTotalmass(m);
   Reset(0.0);
 }
@@ -192,6 +193,12 @@ void ExoSimulation::ApplyExternalForces() {
     d->xfrc_applied[6 * pelvis_body_ + 2] += lift;
     applied_force_.z() += lift;
   }
+}
+
+void ExoSimulation::SetFriction(double friction) {
+  Check(friction >= 0.05 && friction <= 3.0, "friction", friction, "[0.05, 3]");
+  config_.friction = friction;
+  model_->geom_friction[3 * floor_geom_] = friction;
 }
 
 void ExoSimulation::SetAssistStrength(double strength) {

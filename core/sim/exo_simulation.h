@@ -119,6 +119,9 @@ class ExoSimulation {
   std::size_t Fired(std::size_t i) const { return fired_[i]; }
   /// Ends every perturbation that lasts "until released".
   void ReleasePerturbations();
+  /// Sets the floor's sliding friction (SimConfig::friction, [0.05, 3]); takes effect at the next
+  /// step. Throws std::invalid_argument out of range.
+  void SetFriction(double friction);
   /// Sets the training assist's strength in [0, 1] (SimConfig::assist).
   void SetAssistStrength(double strength);
   const ReferenceGait& Gait() const { return *gait_; }
@@ -157,6 +160,7 @@ class ExoSimulation {
   std::size_t fired_count_ = 0;
   int pelvis_body_ = -1, right_foot_body_ = -1, substeps_ = 1;
   double total_mass_ = 0, time_ = 0, phase0_ = 0;
+  int floor_geom_ = -1;
   // control steps since Reset; time_ = ticks_ * control_dt (summing control_dt drifts below
   // the nominal instant, e.g. 10 x 0.02 = 0.19999999999999998, and time triggers fire late)
   long long ticks_ = 0;

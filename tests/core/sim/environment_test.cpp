@@ -456,6 +456,36 @@ class EnvironmentTest : public QObject {
     QVERIFY(!env.Simulation().Fallen());
   }
 
+  // --friction-low: each episode's floor friction is drawn from [low, the stage's], the same for
+  // the same seed; off, every episode has the stage's friction
+  void episodeFrictionIsDrawnFromTheRange() {
+    ExoEnvironmentConfig c = Config(4);
+    c.friction_low = 1.0;
+    ExoEnvironment env(c, test::StandingGait(test::kQuietStanceLean));
+    const mjModel* m = env.Simulation().Model();
+    const int floor = mj_name2id(m, mjOBJ_GEOM, "floor");
+    Obs o;
+    double lowest = 3, highest = 0;
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+      env.Reset(seed, o.data());
+      const double f = env.Simulation().Config().friction;
+      QCOMPARE(m->geom_friction[3 * floor], f);
+      lowest = std::min(lowest, f);
+      highest = std::max(highest, f);
+    }
+    QVERIFY2(lowest >= 1.0 && lowest < 1.2 && highest <= 1.7 && highest > 1.5,
+             qPrintable(QString("%1 .. %2").arg(lowest).arg(highest)));
+    env.Reset(7, o.data());
+    const double again = env.Simulation().Config().friction;
+    env.Reset(8, o.data());
+    env.Reset(7, o.data());
+    QCOMPARE(env.Simulation().Config().friction, again);
+
+    ExoEnvironment fixed(Config(4), test::StandingGait(test::kQuietStanceLean));
+    fixed.Reset(7, o.data());
+    QCOMPARE(fixed.Simulation().Config().friction, 1.7);
+  }
+
   void nonFiniteActionsCountAsZero() {
     ExoEnvironment a(Config(), test::WalkingGait()), b(Config(), test::WalkingGait());
     Obs oa, ob;

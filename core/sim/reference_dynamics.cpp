@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <stdexcept>
 #include <string_view>
 #include <vector>
@@ -14,8 +13,6 @@
 
 namespace exo {
 namespace {
-
-constexpr double kGravity = 9.81;
 
 bool Contains(std::string_view name, std::string_view part) { return name.find(part) != std::string_view::npos; }
 
@@ -39,8 +36,9 @@ ReferenceDynamics AnalyseReferenceDynamics(const std::string& model_path, const 
   if (o.samples < 8) throw std::invalid_argument("reference dynamics needs at least 8 samples, got " + std::to_string(o.samples));
   MjModelPtr model = LoadModel(model_path);
   const mjModel* m = model.get();
-  std::unique_ptr<mjData, void (*)(mjData*)> data(mj_makeData(m), mj_deleteData);
+  MjDataPtr data = MakeData(m);
   mjData* d = data.get();
+  const double gravity = -m->opt.gravity[2];
 
   std::vector<int> adr(kJointCount);
   std::vector<bool> held(kJointCount);
@@ -111,8 +109,8 @@ ReferenceDynamics AnalyseReferenceDynamics(const std::string& model_path, const 
   for (int i = 1; i <= n; ++i) {
     const Eigen::Vector3d acc = (com[i + 1] - 2 * com[i] + com[i - 1]) / (dt * dt);
     const Eigen::Vector3d rate = (momentum[i + 1] - momentum[i - 1]) / (2 * dt);
-    const double vertical = r.mass_kg * (kGravity + acc.z());
-    const Eigen::Vector2d cart_table = com[i].head<2>() - com[i].z() * acc.head<2>() / (kGravity + acc.z());
+    const double vertical = r.mass_kg * (gravity + acc.z());
+    const Eigen::Vector2d cart_table = com[i].head<2>() - com[i].z() * acc.head<2>() / (gravity + acc.z());
     const Eigen::Vector2d shift(-rate.y() / vertical, rate.x() / vertical);
     offset.push_back(shift.norm());
     sagittal.push_back(std::abs(shift.x()));

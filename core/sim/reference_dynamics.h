@@ -44,8 +44,8 @@ struct ReferenceDynamics {
 };
 
 /// Plays one cycle of `gait` on the MJCF model at `model_path` (no physics: positions only).
-/// Throws std::runtime_error if the model does not load or lacks the sole corner sites, and
-/// std::invalid_argument for fewer than 8 samples.
+/// Throws std::runtime_error if the model does not load or lacks one of the 30 joints or the
+/// sole corner sites, and std::invalid_argument for fewer than 8 samples.
 ReferenceDynamics AnalyseReferenceDynamics(const std::string& model_path, const ReferenceGait& gait,
                                            const ReferenceDynamicsOptions& options = {});
 

@@ -1,7 +1,8 @@
 // AnalyseReferenceDynamics against motions whose balance is known: a pose held still (both ZMPs
 // at the CoM, inside the feet), the pose translated sideways (no angular momentum, so the two
-// ZMPs agree, but the cart-table ZMP swings beyond the feet), and the pose rocked about the
-// walking axis (angular momentum about x only, so the ZMPs part sideways and not forwards).
+// ZMPs agree, and the cart-table ZMP swings beyond the feet for the share computed by hand), and
+// the pose rocked about the walking axis (angular momentum about x only, so the ZMPs part
+// sideways and not forwards).
 #include <QtTest>
 
 #include <cstdio>
@@ -39,12 +40,14 @@ class ReferenceDynamicsTest : public QObject {
   }
 
   void sidewaysSwayHasNoAngularMomentum() {
-    // y = 5 cm sin(2π t): the cart-table ZMP swings ±5 cm (1 + z ω²/g) ≈ ±0.23 m, beyond the
-    // feet's outer edges at ±0.125 m for about 60 % of the cycle
+    // y = A sin(ωt), A = 5 cm, ω = 2π/s, the feet moving with the body: the cart-table ZMP
+    // swings A z_c ω²/g = 16.6 cm about the feet's middle (CoM height z_c = 0.826 m), and
+    // their outer sole corners are 12 cm from it, so it is inside for (2/π) asin(12/16.6) =
+    // 51.3 % of the cycle
     const ReferenceDynamics r = AnalyseReferenceDynamics(
         DefaultModelPath(), MovedStance([](GaitFrame& f, double angle) { f.root_pos.y() = 0.05 * std::sin(angle); }));
     QVERIFY2(r.offset_m.p90 < 1e-6, qPrintable(QString::number(r.offset_m.p90)));
-    QVERIFY2(r.cart_table_inside_pct > 25 && r.cart_table_inside_pct < 55, qPrintable(QString::number(r.cart_table_inside_pct)));
+    QVERIFY2(std::abs(r.cart_table_inside_pct - 51.3) < 1.5, qPrintable(QString::number(r.cart_table_inside_pct)));
     QCOMPARE(r.dynamic_inside_pct, r.cart_table_inside_pct);
   }
 

@@ -19,7 +19,7 @@ const char* kUsage =
     "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--compliance-at S] [--assist A] [--json]\n"
     "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL] [--balance-shaping SIGMA] [--friction-low F]\n"
     "  plot-training --out PNG STAGE_CSV...   (reward curves of the curriculum stages, Figure 2)\n"
-    "  reference-dynamics [--hold arms,trunk,leg-frontal,root-rotation] [--samples N] [--contact-height M] [--mjcf FILE] [--json]   (the reference's own ZMP, no physics)\n"
+    "  reference-dynamics [--hold arms,trunk,leg-frontal,root-rotation] [--samples N] [--contact-height M] [--mjcf FILE] [--clip FILE] [--json]   (the reference's own ZMP, no physics)\n"
     "  patient add --db FILE --code C --name N --birth-year Y --sex female|male|other --height-m H --weight-kg W [--thigh-m L --shank-m L --diagnosis T --affected-side left|right|both|none --notes T --by WHO --json] | patient list --db FILE [--json]\n"
     "  protocol import --db FILE --file JSON [--by WHO --json] | protocol list --db FILE [--json]\n"
     "  session run --db FILE --controller position|admittance|bdmg [--patient CODE --protocol NAME|FILE --seconds S | --cycles N --seed N --friction F --bws SHARE --phase P --by WHO --notes T --realtime --json --backend sim|can --can-plugin socketcan|virtualcan --can-interface can0 --hw-config FILE --model FILE --wearer auto|reference|bdmg] | session list --db FILE [--patient CODE --json] | session show --db FILE --id N [--json]\n"

@@ -1,5 +1,6 @@
 // exobalance-cli reference-dynamics [--hold GROUP,...] [--samples N] [--contact-height M] [--mjcf FILE]
-//   [--json]
+//   [--clip FILE] [--json]
+// --clip: a candidate reference in DeepMimic's format (default: the shipped walk).
 // The reference gait's own balance without physics (core/sim/reference_dynamics.h): how far its
 // cart-table ZMP lies from the ZMP of its full dynamics, and how often each is inside the feet.
 // GROUP: arms, trunk, leg-frontal, root-rotation (held at the cycle mean while the rest plays).
@@ -42,18 +43,20 @@ nlohmann::json QuantilesJson(const Quantiles& q) { return {{"median", q.median},
 }  // namespace
 
 int ReferenceDynamicsCommand(const std::vector<std::string>& argv) {
-  const Args args(argv, {"hold", "samples", "contact-height", "mjcf"}, {"json"});
+  const Args args(argv, {"hold", "samples", "contact-height", "mjcf", "clip"}, {"json"});
   ReferenceDynamicsOptions o = HoldOption(args.String("hold", ""));
   o.samples = static_cast<int>(args.Integer("samples", o.samples, 8, 1000000));
   o.contact_height_m = args.Number("contact-height", o.contact_height_m, 0.0, 0.2);
   const std::string mjcf = args.String("mjcf", DefaultModelPath());
+  const std::string clip = args.String("clip", DefaultGaitPath());
   ReferenceDynamics r;
   try {
-    r = AnalyseReferenceDynamics(mjcf, ReferenceGait::LoadDeepMimic(DefaultGaitPath()), o);
+    r = AnalyseReferenceDynamics(mjcf, ReferenceGait::LoadDeepMimic(clip), o);
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
-  const nlohmann::json j = {{"samples", o.samples},
+  const nlohmann::json j = {{"clip", clip},
+                            {"samples", o.samples},
                             {"hold", args.String("hold", "")},
                             {"mass_kg", r.mass_kg},
                             {"offset_m", QuantilesJson(r.offset_m)},
@@ -67,7 +70,7 @@ int ReferenceDynamicsCommand(const std::vector<std::string>& argv) {
     std::cout << j.dump() << "\n";
     return 0;
   }
-  std::printf("reference played on %s (%.1f kg), %d phases%s\n", mjcf.c_str(), r.mass_kg, o.samples,
+  std::printf("%s played on %s (%.1f kg), %d phases%s\n", clip.c_str(), mjcf.c_str(), r.mass_kg, o.samples,
               args.Has("hold") ? (", holding " + args.String("hold", "")).c_str() : "");
   std::printf("cart-table ZMP to full-dynamics ZMP: median %.3f m, p75 %.3f, p90 %.3f "
               "(sagittal median %.3f, lateral %.3f)\n",

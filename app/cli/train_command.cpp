@@ -74,7 +74,6 @@ int Train(const std::vector<std::string>& argv) {
   const StageConfig stage = Stage(stage_number);
   const int64_t max_steps = args.Integer("steps", stage.paper_steps, 1, 1LL << 40);
   const std::string out = args.String("out", "runs/stage" + std::to_string(stage_number));
-  std::filesystem::create_directories(out);
   // the reward plot draws text with QPainter, which needs a QGuiApplication (offscreen is enough)
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   int qt_argc = 1;
@@ -101,6 +100,7 @@ int Train(const std::vector<std::string>& argv) {
   }
   const bool adaptive = args.Has("assist-adaptive");
   const double adaptive_start = adaptive ? args.Number("assist-adaptive", 0.2, 0.0, 1.0) : 0.0;
+  std::filesystem::create_directories(out);  // after the stage and environment options are checked
   const auto factory = [gait, env_config](int) -> std::unique_ptr<Environment> {
     return std::make_unique<ExoEnvironment>(env_config, gait);
   };

@@ -68,6 +68,16 @@ class CliTest : public QObject {
         << QStringList{"--compliance-at", "9"};
     QTest::newRow("assist above 1") << QStringList{"evaluate", "--controller", "position", "--assist", "2"}
                                     << QStringList{"--assist", "2"};
+    QTest::newRow("unknown joint group")
+        << QStringList{"reference-dynamics", "--hold", "arms,legs"} << QStringList{"--hold", "legs"};
+    QTest::newRow("missing clip") << QStringList{"reference-dynamics", "--clip", "/nonexistent/clip.txt"}
+                                  << QStringList{"/nonexistent/clip.txt"};
+    QTest::newRow("invalid clip") << QStringList{"reference-dynamics", "--clip", broken_json}
+                                  << QStringList{broken_json};
+    QTest::newRow("balance shaping negative") << QStringList{"train", "--stage", "4", "--balance-shaping", "-1"}
+                                              << QStringList{"--balance-shaping", "-1"};
+    QTest::newRow("friction-low below the range")
+        << QStringList{"train", "--stage", "4", "--friction-low", "0.01"} << QStringList{"--friction-low"};
     QTest::newRow("unknown command") << QStringList{"fly"} << QStringList{"fly"};
     QTest::newRow("no command") << QStringList{} << QStringList{"usage"};
   }

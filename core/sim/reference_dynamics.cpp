@@ -57,25 +57,27 @@ ReferenceDynamics AnalyseReferenceDynamics(const std::string& model_path, const 
   if (corners.size() < 3) throw std::runtime_error(model_path + " has no heel and toe sites on its soles");
 
   const int n = o.samples;
-  std::vector<std::array<double, kJointCount>> angles(n);
+  // the cycle's samples, each interpolated once (every sample's pose is read three times)
+  std::vector<GaitState> states(n);
+  std::vector<Eigen::Quaterniond> rotations(n);
   std::array<double, kJointCount> mean{};
   for (int k = 0; k < n; ++k) {
-    gait.JointAngles(static_cast<double>(k) / n, angles[k].data());
-    for (std::size_t j = 0; j < kJointCount; ++j) mean[j] += angles[k][j] / n;
+    const double phase = static_cast<double>(k) / n;
+    states[k] = gait.At(phase);
+    rotations[k] = o.hold_root_rotation && k > 0 ? rotations[0] : gait.SmoothRootRotation(phase);
+    for (std::size_t j = 0; j < kJointCount; ++j) mean[j] += states[k].q[j] / n;
   }
-  const Eigen::Quaterniond fixed_rotation = gait.SmoothRootRotation(0);
   // qpos of sample k, k from -1 to n (the loop unrolled by whole strides)
   const auto pose = [&](int k, mjtNum* qpos) {
     const int wrapped = (k % n + n) % n;
-    const double phase = static_cast<double>(wrapped) / n;
-    const GaitState s = gait.At(phase);
-    const Eigen::Quaterniond r = o.hold_root_rotation ? fixed_rotation : gait.SmoothRootRotation(phase);
+    const GaitState& s = states[wrapped];
+    const Eigen::Quaterniond& r = rotations[wrapped];
     mju_copy(qpos, m->qpos0, m->nq);
     qpos[0] = s.root_pos.x() + std::floor(static_cast<double>(k) / n) * gait.StrideLength();
     qpos[1] = s.root_pos.y();
     qpos[2] = s.root_pos.z();
     qpos[3] = r.w(), qpos[4] = r.x(), qpos[5] = r.y(), qpos[6] = r.z();
-    for (std::size_t j = 0; j < kJointCount; ++j) qpos[adr[j]] = held[j] ? mean[j] : angles[wrapped][j];
+    for (std::size_t j = 0; j < kJointCount; ++j) qpos[adr[j]] = held[j] ? mean[j] : s.q[j];
   };
 
   // per sample: centre of mass, angular momentum about it, loaded sole corners

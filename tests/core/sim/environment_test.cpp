@@ -37,6 +37,18 @@ Act RandomAction(std::mt19937_64& rng, float scale) {
   return a;
 }
 
+// Steps `sim` under position control (ReferenceTargets) at least once, and on while `keep_on`
+// holds for its balance state, at most `max_steps` times.
+template <typename Predicate>
+void StepReferenceWhile(ExoSimulation& sim, int max_steps, Predicate keep_on) {
+  JointTargets t;
+  int guard = 0;
+  do {
+    ReferenceTargets(sim.Reference(), &t);
+    sim.Step(t);
+  } while (keep_on(sim.Balance()) && ++guard < max_steps);
+}
+
 bool Same(const Obs& a, const Obs& b) { return std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0; }
 
 }  // namespace
@@ -225,12 +237,7 @@ class EnvironmentTest : public QObject {
   void balanceRewardNeedsB() {
     // the walking model under position control leaves the support polygon early on
     ExoSimulation sim(SimConfig{}, test::WalkingGait());
-    JointTargets t;
-    int guard = 0;
-    do {
-      ReferenceTargets(sim.Reference(), &t);
-      sim.Step(t);
-    } while (sim.Balance().inside && ++guard < 100);
+    StepReferenceWhile(sim, 100, [](const BalanceState& b) { return b.inside; });
     QVERIFY(!sim.Balance().inside);
     QCOMPARE(ComputeRewards(sim, sim.PelvisPosition().x() - 0.05).r_b, 0.0);
   }
@@ -246,13 +253,7 @@ class EnvironmentTest : public QObject {
     QCOMPARE(ComputeRewards(standing, standing.PelvisPosition().x(), kSigma).r_b, 0.0);
 
     ExoSimulation walking(SimConfig{}, test::WalkingGait());
-    JointTargets t;
-    int guard = 0;
-    do {
-      ReferenceTargets(walking.Reference(), &t);
-      walking.Step(t);
-    } while ((walking.Balance().zmp_margin > -0.01 || walking.Balance().support_points == 0) &&
-             ++guard < 200);
+    StepReferenceWhile(walking, 200, [](const BalanceState& b) { return b.zmp_margin > -0.01 || b.support_points == 0; });
     const double d = -walking.Balance().zmp_margin;
     QVERIFY2(d >= 0.01 && std::isfinite(d), qPrintable(QString::number(d)));
     const double r_b = ComputeRewards(walking, walking.PelvisPosition().x() - 0.02, kSigma).r_b;

@@ -58,7 +58,7 @@ CREATE TABLE transitions (
   right_shank_x REAL, right_shank_z REAL, left_shank_x REAL, left_shank_z REAL,
   command_right_hip REAL, command_left_hip REAL, command_right_knee REAL, command_left_knee REAL,
   nearest_right_hip REAL, nearest_left_hip REAL, nearest_right_knee REAL, nearest_left_knee REAL,
-  inside INTEGER NOT NULL,
+  inside INTEGER NOT NULL,  -- b_t; b is one-step capturability since session 6
   balanced_next INTEGER NOT NULL,
   force_next_n REAL,
   force_leg_next INTEGER NOT NULL,
@@ -272,7 +272,7 @@ void ProcessDatabase::InsertTransitions(int64_t run_id, std::span<const ProcessS
     for (double c : in.segment_centre) bind(c);
     for (double x : in.command) bind(x);
     for (double y : in.nearest) bind(y);
-    bind(p.inside ? 1 : 0);
+    bind(p.balanced ? 1 : 0);
     bind(p.balanced_next ? 1 : 0);
     bind(p.force_next_n);
     bind(static_cast<int>(p.force_leg_next));
@@ -342,7 +342,7 @@ std::vector<StoredTransition> ProcessDatabase::LoadTransitions(
     for (double& c : in.segment_centre) c = s.Double(k++);
     for (double& x : in.command) x = s.Double(k++);
     for (double& y : in.nearest) y = s.Double(k++);
-    p.inside = s.Int64(k++) != 0;
+    p.balanced = s.Int64(k++) != 0;
     p.balanced_next = s.Int64(k++) != 0;
     p.force_next_n = s.Double(k++);
     p.force_leg_next = LegFromInt(s.Int64(k++));

@@ -34,7 +34,7 @@ bool BZeroBeforeFall(const std::vector<Sample>& s) {
   if (s.empty()) return false;
   const double t_fall = s.back().time_s;
   for (auto it = s.rbegin(); it != s.rend() && it->time_s >= t_fall - 1.0; ++it) {
-    if (!it->inside()) return true;
+    if (!it->balanced()) return true;
   }
   return false;
 }
@@ -109,7 +109,7 @@ int Evaluate(const std::vector<std::string>& argv) {
       if (r.fell) {
         p.falls_with_b0 += BZeroBeforeFall(r.samples) ? 1 : 0;
       } else {
-        for (const Sample& s : r.samples) p.b0_samples_upright += s.inside() ? 0 : 1;
+        for (const Sample& s : r.samples) p.b0_samples_upright += s.balanced() ? 0 : 1;
         p.samples_upright += n;
       }
       per_episode.push_back({{"start_phase", o.session.start_phase}, {"fell", r.fell},

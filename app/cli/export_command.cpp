@@ -82,7 +82,8 @@ std::vector<Column> SampleColumns(bool degrees) {
   c.push_back({"force_leg", "segment", {},
                [](const Sample& s) { return std::string(ForceLegName(s.force_leg)); }});
   const std::pair<const char*, uint32_t> flags[] = {
-      {"inside", kSampleInside},       {"perturbed", kSamplePerturbed},
+      {"balanced", kSampleBalanced},   {"zmp_inside", kSampleZmpInside},
+      {"perturbed", kSamplePerturbed},
       {"fallen", kSampleFallen},       {"abnormal", kSampleAbnormal},
       {"corrected", kSampleCorrected}, {"safety_hold", kSampleSafetyHold}};
   for (const auto& [name, bit] : flags) {

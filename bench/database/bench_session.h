@@ -53,7 +53,7 @@ inline Sample GaitSample(int64_t i, double rate_hz) {
   s.force_n =
       std::sqrt(s.force[0] * s.force[0] + s.force[1] * s.force[1] + s.force[2] * s.force[2]);
   s.force_leg = pushed ? ForceLeg::kRightThigh : ForceLeg::kLeftShank;
-  s.flags = (s.zmp_support_scale <= 1.0 ? kSampleInside : 0u) | (pushed ? kSamplePerturbed : 0u) |
+  s.flags = (s.zmp_support_scale <= 1.0 ? kSampleBalanced | kSampleZmpInside : 0u) | (pushed ? kSamplePerturbed : 0u) |
             ((i % 97 == 0) ? kSampleAbnormal : 0u);
   return s;
 }

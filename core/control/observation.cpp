@@ -37,7 +37,7 @@ void BuildObservation(const RobotState& s, const GaitState& ref, double phase, f
   *o++ = static_cast<float>(std::clamp(zmp.y(), -1.0, 1.0));
   *o++ = static_cast<float>(centre.x());
   *o++ = static_cast<float>(centre.y());
-  *o++ = s.inside ? 1.0f : 0.0f;
+  *o++ = s.zmp_inside ? 1.0f : 0.0f;
   *o++ = static_cast<float>(s.force_n / 100.0);
   for (int k = 0; k < 4; ++k) *o++ = static_cast<int>(s.force_leg) == k ? 1.0f : 0.0f;
   const double angle = 2 * M_PI * phase;

@@ -17,7 +17,9 @@
 //   [97, 100)  world up vector in the pelvis frame (orientation)
 //   [100, 102) ZMP - pelvis, heading frame x, y, m                         (p_m)
 //   [102, 104) support-polygon centre - pelvis, heading frame, m          (p_u)
-//   [104]      b (1 inside, 0 outside)                                    (b)
+//   [104]      ZMP inside the support polygon, debounced (1, 0). The paper's b; since session 6
+//              b itself is capturability (core/control/balance_flag.h). The element keeps its
+//              meaning so that spec-v3 policies run unchanged                (b)
 //   [105]      f_x / 100 N                                                 (f_x)
 //   [106, 110) force-bearing segment one-hot (right thigh, left thigh, right shank, left shank)
 //   [110, 112) sin, cos of 2π·phase

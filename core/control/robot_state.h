@@ -29,7 +29,10 @@ struct RobotState {
   double zmp_support_scale = 0;                    ///< see ConvexPolygon::SupportScale
   double zmp_margin_m = 0;                         ///< + inside
   double xcom_margin_m = 0;                        ///< + inside
-  bool inside = false;                             ///< b (debounced)
+  double capture_distance_m = 0;                   ///< XCoM margin down to which b = 1
+  bool zmp_inside = false;                         ///< ZMP inside the polygon (debounced)
+  bool balanced = false;                           ///< b: capturable in one step (debounced,
+                                                   ///< core/control/balance_flag.h)
   Eigen::Vector3d force_local = Eigen::Vector3d::Zero();  ///< interaction force, joint frame, N
   double force_n = 0;                              ///< |F|, the paper's f_x
   double force_f_max = 300;                        ///< f_max of the loaded segment, N

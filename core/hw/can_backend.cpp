@@ -37,7 +37,9 @@ CanBackend::CanBackend(HwConfig config, CanBackendOptions options)
       layout_(InsoleLayout::FromConfig(config_)),
       master_t0_(BusClock::now()),
       master_(std::make_unique<CanOpenMaster>(config_)),
-      audit_(config_) {
+      audit_(config_),
+      zmp_inside_(options_.debounce_ticks),
+      balanced_(options_.debounce_ticks) {
   if (options_.gait && !(options_.start_phase >= 0 && options_.start_phase < 1)) {
     throw CanBackendError("start phase " + std::to_string(options_.start_phase) +
                           " is out of range [0, 1)");
@@ -341,14 +343,9 @@ void CanBackend::FillBalance(const JointActuals& a, const SensorActuals& sensors
   const double omega0 = std::sqrt(9.81 / std::max(0.3, pelvis_z_));
   const Eigen::Vector2d xcom(pelvis_x_ + pelvis_vx_ / omega0, 0);
   s->xcom_margin_m = sup.support.SignedDistance(xcom);
-  const bool inside_raw = sup.support.Contains(s->zmp);
-  if (inside_raw == inside_) {
-    disagree_ = 0;
-  } else if (++disagree_ >= options_.debounce_ticks) {
-    inside_ = inside_raw;
-    disagree_ = 0;
-  }
-  s->inside = inside_;
+  s->zmp_inside = zmp_inside_.Update(sup.support.Contains(s->zmp));
+  s->capture_distance_m = CaptureDistance(omega0, options_.capture);
+  s->balanced = balanced_.Update(Capturable(sup.support, s->xcom_margin_m, omega0, options_.capture));
   const bool right_loaded = load[0] > min_load;
   touchdowns_.Update(right_loaded, t);
   s->touchdowns = touchdowns_.Count();

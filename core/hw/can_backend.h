@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "core/control/backend.h"
+#include "core/control/balance_flag.h"
 #include "core/control/touchdown_counter.h"
 #include "core/gait/reference_gait.h"
 #include "core/hw/can_bus.h"
@@ -80,6 +81,7 @@ struct CanBackendOptions {
   /// by CSP bit 12.
   double following_error_timeout_s = 1.0;
   int debounce_ticks = 2;  ///< b follows the raw estimate after this many ticks
+  CaptureConfig capture;   ///< the capture region that defines b (core/control/balance_flag.h)
 };
 
 /// When the safety chain acted (session time, s; negative: not yet).
@@ -162,8 +164,7 @@ class CanBackend final : public exo::Backend {
   int stance_ = -1;  // 0 right, 1 left
   double stance_ankle_x_ = 0;
   TouchdownCounter touchdowns_;
-  bool inside_ = false;
-  int disagree_ = 0;
+  DebouncedFlag zmp_inside_, balanced_;
   bool interaction_active_ = false;
   uint64_t audit_reported_ = 0;
   double audit_reported_at_ = -10;

@@ -95,14 +95,14 @@ CollectionStats CollectTransitions(ExoEnvironment& env, const PolicyModel& polic
         s.sets = sets;
         s.time_s = sim.Time();
         s.phase = sim.Phase();
-        s.inside = state.inside;
+        s.balanced = state.balanced;
       }
       const StepResult r = env.Step(action.data(), raw.data());
       ++stats.steps;
       const bool non_finite = r.terminated && !sim.Fallen();
       if (non_finite) ++stats.non_finite_steps;
       if (sets != 0 && !non_finite) {
-        s.balanced_next = sim.Balance().inside;
+        s.balanced_next = sim.Balance().balanced;
         s.force_next_n = sim.Interaction().Magnitude();
         s.force_leg_next = sim.Interaction().Leg();
         s.fallen_next = sim.Fallen();

@@ -66,7 +66,7 @@ MetricsAccumulator::PushStatus MetricsAccumulator::Push(const Sample& s) noexcep
     first_x_ = s.pelvis_x_m;
   } else {
     // a sample stands for the interval since the previous one
-    if (!s.inside()) {
+    if (!s.balanced()) {
       imbalance_s_ += s.time_s - last_time_;
     }
     if (s.phase < last_phase_ - 0.5) {

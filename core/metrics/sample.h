@@ -16,12 +16,14 @@ enum class ForceLeg : int8_t { kNone = -1, kRightThigh = 0, kLeftThigh = 1, kRig
 
 /// Bit flags of a sample.
 enum SampleFlags : uint32_t {
-  kSampleInside = 1u << 0,        ///< b = 1: ZMP inside the support polygon (debounced)
+  kSampleBalanced = 1u << 0,      ///< b = 1: capturable in one step (core/control/balance_flag.h;
+                                  ///< before session 6 this bit was "ZMP inside", then b)
   kSampleAbnormal = 1u << 1,      ///< recognizer flagged the controller's command
   kSampleCorrected = 1u << 2,     ///< the corrector replaced the command
   kSamplePerturbed = 1u << 3,     ///< a perturbation force acts this tick
   kSampleFallen = 1u << 4,        ///< fall detected (DESIGN.md "Fall")
   kSampleSafetyHold = 1u << 5,    ///< the safety supervisor overrode the command
+  kSampleZmpInside = 1u << 6,     ///< cart-table ZMP inside the support polygon (debounced)
 };
 
 /// One tick. Positions are world frame (m) unless stated; angles rad, model convention
@@ -46,7 +48,8 @@ struct Sample {
   ForceLeg force_leg = ForceLeg::kNone;
   uint32_t flags = 0;             ///< SampleFlags
 
-  bool inside() const { return flags & kSampleInside; }
+  bool balanced() const { return flags & kSampleBalanced; }     ///< b
+  bool zmp_inside() const { return flags & kSampleZmpInside; }
 };
 
 }  // namespace exo

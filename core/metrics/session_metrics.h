@@ -62,7 +62,7 @@ struct SessionMetrics {
   DtwSummary dtw;                    ///< whole session (samples kept, see series_dropped)
   std::optional<TimeSpan> dtw_span;  ///< the span asked for; nullopt: no span DTW
   DtwSummary dtw_span_result;        ///< samples with t0 <= time_s <= t1
-  double imbalance_s = 0;            ///< time with b = 0 (!Sample::inside())
+  double imbalance_s = 0;            ///< time with b = 0 (!Sample::balanced())
   int falls = 0;                     ///< kSampleFallen events
   int abnormal_events = 0, abnormal_ticks = 0;        ///< kSampleAbnormal
   int corrected_events = 0, corrected_ticks = 0;      ///< kSampleCorrected

@@ -6,11 +6,14 @@
 namespace exo {
 
 BalanceEstimator::BalanceEstimator(const mjModel* m, BalanceConfig config)
-    : config_(config), total_mass_(mj_getTotalmass(const_cast<mjModel*>(m))) {}
+    : config_(config),
+      total_mass_(mj_getTotalmass(const_cast<mjModel*>(m))),
+      zmp_inside_(config.debounce_ticks),
+      balanced_(config.debounce_ticks) {}
 
 void BalanceEstimator::Reset() {
-  fresh_ = true;
-  disagree_ticks_ = 0;
+  zmp_inside_.Reset();
+  balanced_.Reset();
 }
 
 const BalanceState& BalanceEstimator::Update(const mjModel* m, mjData* d,
@@ -71,19 +74,11 @@ const BalanceState& BalanceEstimator::Update(const mjModel* m, mjData* d,
   s.zmp_margin = s.support.SignedDistance(s.zmp);
   s.xcom_margin = s.support.SignedDistance(s.xcom);
   s.support_scale = s.support.SupportScale(s.zmp, s.support_centre);
-  s.inside_raw = s.support.Contains(s.zmp);
-  if (fresh_) {
-    s.inside = s.inside_raw;
-    fresh_ = false;
-    disagree_ticks_ = 0;
-  } else if (s.inside_raw != s.inside) {
-    if (++disagree_ticks_ >= config_.debounce_ticks) {
-      s.inside = s.inside_raw;
-      disagree_ticks_ = 0;
-    }
-  } else {
-    disagree_ticks_ = 0;
-  }
+  s.zmp_inside_raw = s.support.Contains(s.zmp);
+  s.zmp_inside = zmp_inside_.Update(s.zmp_inside_raw);
+  s.capture_distance = CaptureDistance(omega0, config_.capture);
+  s.balanced_raw = Capturable(s.support, s.xcom_margin, omega0, config_.capture);
+  s.balanced = balanced_.Update(s.balanced_raw);
   return s;
 }
 

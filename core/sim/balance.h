@@ -1,10 +1,11 @@
 #pragma once
 // Balance quantities of DESIGN.md "Definitions": cart-table ZMP, CoP, support polygon, XCoM,
-// and the balance flag b (paper §2.1).
+// and the balance flag b (paper §2.1; one-step capturability, core/control/balance_flag.h).
 
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
+#include "core/control/balance_flag.h"
 #include "core/geometry/convex_polygon.h"
 
 namespace exo {
@@ -24,14 +25,18 @@ struct BalanceState {
   double support_scale = 0;  ///< SupportScale of the ZMP about the centroid (Table 11)
   double normal_force = 0;   ///< total ground normal force, N
   int support_points = 0;    ///< loaded contact points in the hull input
-  bool inside_raw = false;   ///< ZMP inside the polygon this instant
-  bool inside = false;       ///< b: inside_raw debounced (DESIGN: b jumps when contacts change)
+  double capture_distance = 0;  ///< how far out the XCoM may lie with b = 1 (CaptureDistance), m
+  bool zmp_inside_raw = false;  ///< ZMP inside the polygon this instant
+  bool zmp_inside = false;      ///< zmp_inside_raw debounced (observation, Table 11 is per sample)
+  bool balanced_raw = false;    ///< one step can still capture the body (Capturable) this instant
+  bool balanced = false;        ///< b: balanced_raw debounced (DESIGN: jumps when contacts change)
 };
 
 /// Settings of the balance estimate.
 struct BalanceConfig {
   double load_threshold_n = 5.0;  ///< a contact point carries load above this normal force
-  int debounce_ticks = 2;         ///< b follows inside_raw after this many equal estimates
+  int debounce_ticks = 2;         ///< a flag follows its raw value after this many estimates
+  CaptureConfig capture;          ///< the capture region that defines b
 };
 
 /// Computes BalanceState from a MuJoCo state after mj_forward/mj_step. Ground = every geom of
@@ -46,7 +51,7 @@ class BalanceEstimator {
   /// numerical differentiation: m c̈ = sum of contact forces + applied + m g.
   const BalanceState& Update(const mjModel* m, mjData* d,
                              const Eigen::Vector3d& applied_force);
-  /// Starts b afresh (episode reset): the next Update sets b = inside_raw.
+  /// Starts the flags afresh (episode reset): the next Update takes their raw values.
   void Reset();
   /// Latest estimate.
   const BalanceState& State() const { return state_; }
@@ -55,8 +60,8 @@ class BalanceEstimator {
   BalanceConfig config_;
   double total_mass_;
   BalanceState state_;
-  int disagree_ticks_ = 0;
-  bool fresh_ = true;
+  DebouncedFlag zmp_inside_;
+  DebouncedFlag balanced_;
 };
 
 }  // namespace exo

@@ -26,7 +26,7 @@ RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x, double b
     const double outside = std::max(0.0, -balance.zmp_margin);
     r.r_b = std::exp(-(outside / balance_shaping_m) * (outside / balance_shaping_m));
   } else {
-    r.r_b = balance.inside ? 1.0 : 0.0;
+    r.r_b = balance.balanced ? 1.0 : 0.0;
   }
   const InteractionForceModel& f = sim.Interaction();
   const double fx = f.Magnitude(), fmax = f.FMax();

@@ -336,7 +336,9 @@ void ExoSimulation::FillState(RobotState* s) const {
   s->zmp_support_scale = b.support_scale;
   s->zmp_margin_m = b.zmp_margin;
   s->xcom_margin_m = b.xcom_margin;
-  s->inside = b.inside;
+  s->capture_distance_m = b.capture_distance;
+  s->zmp_inside = b.zmp_inside;
+  s->balanced = b.balanced;
   s->force_local = interaction_.LocalForce();
   s->force_n = interaction_.Magnitude();
   s->force_f_max = interaction_.FMax();

@@ -223,7 +223,7 @@ class SessionCliTest : public QObject {
     QCOMPARE(b.size(), int(samples.size()) + 1);
     const QStringList ha = a[0].split(','), hb = b[0].split(',');
     for (const char* col : {"time_s", "q_left_hip_rad", "q_ref_left_hip_rad", "command_right_knee_rad",
-                            "zmp_x_m", "support_centre_y_m", "force_n", "force_z_n", "inside"}) {
+                            "zmp_x_m", "support_centre_y_m", "force_n", "force_z_n", "balanced", "zmp_inside"}) {
       QVERIFY2(ha.contains(col), col);
     }
     QVERIFY(hb.contains("q_left_hip_deg") && !hb.contains("q_left_hip_rad"));

@@ -1,8 +1,9 @@
 // The shipped BDMG (models/bdmg/bdmg.policy) loads against the code's observation spec and walks
 // 10 s without falling from four phases of the gait (the issue's guard against environment or
 // spec changes that would silently break it), on the default ground (SimConfig::friction, the
-// curriculum's last stages). And what the shipped recognizer's figures mean for the optimal
-// controller.
+// curriculum's last stages), with b = 0 in under 10 % of that steady walking (DESIGN.md "b must
+// carry information"; the falls half is tests/core/sim/b_information_test.cpp). And what the
+// shipped recognizer's figures mean for the optimal controller.
 
 #include <QtTest>
 
@@ -39,17 +40,24 @@ class ShippedModelTest : public QObject {
 
   void walksTenSecondsFromFourPhases() {
     auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
-    double forward_m = 0;
+    double forward_m = 0, seconds = 0, b0_seconds = 0;
     for (double phase : {0.0, 0.25, 0.5, 0.75}) {
       app::SimulatedSessionOptions o;
       o.session.duration_s = 10;
       o.session.start_phase = phase;
       o.controller = "bdmg";
       const app::SimulatedSessionResult r = app::RunSimulatedSession(o, gait);
-      qInfo("phase %.2f: %.2f s, %.2f m forward", phase, r.seconds_simulated, r.metrics.distance_m);
+      qInfo("phase %.2f: %.2f s, %.2f m forward, b = 0 for %.2f s", phase, r.seconds_simulated,
+            r.metrics.distance_m, r.metrics.imbalance_s);
       QVERIFY2(!r.fell, qPrintable(QString("fell after %1 s from phase %2").arg(r.seconds_simulated).arg(phase)));
       forward_m += r.metrics.distance_m / 4;
+      seconds += r.seconds_simulated;
+      b0_seconds += r.metrics.imbalance_s;
     }
+    // b (one-step capturability) carries information: rarely 0 here, but not never (the gait's
+    // short flight phases have no support polygon)
+    QVERIFY2(b0_seconds < 0.10 * seconds && b0_seconds > 0,
+             qPrintable(QString("b = 0 in %1 % of the walk").arg(100 * b0_seconds / seconds)));
     // it walks forward at the issue's 0.5 m/s (measured: 7.4, 6.5, 7.7, 8.2 m in 10 s)
     QVERIFY2(forward_m > 5.0, qPrintable(QString("%1 m forward on average").arg(forward_m)));
   }

@@ -41,7 +41,7 @@ ProcessSample MakeSample(int episode, int step) {
     s.input.segment_centre[k] = -0.01 * static_cast<double>(k) - 0.001 * x;
   s.input.command = {0.1, -0.2, 0.3 + 0.001 * x, 0.4};
   s.input.nearest = {-0.1, 0.2, 0.5, 0.0625};
-  s.inside = step % 3 == 0;
+  s.balanced = step % 3 == 0;
   s.balanced_next = step % 4 == 0;
   s.force_next_n = 50.0 + 10 * step;
   s.force_leg_next = static_cast<ForceLeg>(step % 5 - 1);
@@ -65,7 +65,7 @@ void Compare(const ProcessSample& a, const ProcessSample& b) {
   QCOMPARE(a.input.segment_centre, b.input.segment_centre);
   QCOMPARE(a.input.command, b.input.command);
   QCOMPARE(a.input.nearest, b.input.nearest);
-  QCOMPARE(a.inside, b.inside);
+  QCOMPARE(a.balanced, b.balanced);
   QCOMPARE(a.balanced_next, b.balanced_next);
   QCOMPARE(a.force_next_n, b.force_next_n);
   QCOMPARE(a.force_leg_next, b.force_leg_next);

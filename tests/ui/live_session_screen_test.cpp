@@ -98,20 +98,24 @@ class LiveSessionScreenTest : public QObject {
     QVERIFY(child<QLabel>(live, "liveBanner")->text().contains(QStringLiteral("stopped by the operator")));
   }
 
-  // a step's flight phase has no support polygon: the lamp said "ZMP inf cm outside" there
+  // b is one-step capturability, told by the XCoM margin; a step's flight phase has no support
+  // polygon (the lamp once said "inf cm outside" there)
   void balanceLampNamesEachState() {
     Sample s;
     s.support_points = 4;
-    s.zmp_margin_m = 0.023;
-    s.flags = kSampleInside;
+    s.xcom_margin_m = 0.023;
+    s.flags = kSampleBalanced;
     QCOMPARE(ui::LiveSessionScreen::balanceText(s),
-             QStringLiteral("Balanced: ZMP inside the support polygon (margin 2.3 cm)"));
-    s.zmp_margin_m = -0.117;
+             QStringLiteral("Balanced: XCoM inside the support polygon (margin 2.3 cm)"));
+    s.xcom_margin_m = -0.305;
+    QCOMPARE(ui::LiveSessionScreen::balanceText(s),
+             QStringLiteral("Balanced: one step catches the XCoM, 30.5 cm outside the support polygon"));
+    s.xcom_margin_m = -0.617;
     s.flags = 0;
     QCOMPARE(ui::LiveSessionScreen::balanceText(s),
-             QStringLiteral("OUT OF BALANCE: ZMP 11.7 cm outside the support polygon"));
+             QStringLiteral("OUT OF BALANCE: XCoM 61.7 cm outside the support polygon, beyond one step"));
     s.support_points = 0;
-    s.zmp_margin_m = -std::numeric_limits<double>::infinity();
+    s.xcom_margin_m = -std::numeric_limits<double>::infinity();
     QCOMPARE(ui::LiveSessionScreen::balanceText(s), QStringLiteral("OUT OF BALANCE: no foot carries load"));
     s.flags = kSampleFallen;
     QCOMPARE(ui::LiveSessionScreen::balanceText(s), QStringLiteral("FALL DETECTED"));

@@ -424,7 +424,7 @@ void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
               "ReportPdf",
               "Left: world x (forward) and y (left) of the cart-table ZMP (line) and of the "
               "support-polygon centroid (grey dots). Right: the ZMP relative to the "
-              "centroid, equal scales; coloured when inside the polygon (b = 1), grey "
+              "centroid, equal scales; coloured when inside the polygon, grey "
               "outside."),
           QColor(70, 70, 70));
   const std::size_t n = c.controllers.size();
@@ -454,7 +454,7 @@ void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
       zmp.points.emplace_back(x.zmp[0], x.zmp[1]);
       if (!contact) continue;
       const QPointF d(x.zmp[0] - x.support_centre[0], x.zmp[1] - x.support_centre[1]);
-      (x.inside() ? inside : outside).points.push_back(d);
+      (x.zmp_inside() ? inside : outside).points.push_back(d);
     }
     world.series = {centre, zmp};
     rel.title = QCoreApplication::translate("ReportPdf", "ZMP relative to the centre");

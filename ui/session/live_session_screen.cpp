@@ -308,7 +308,7 @@ void LiveSessionScreen::onTick() {
     }
     const Sample& s = recent_[n - 1];
     support_->setState(session_->supportPolygon(), QPointF(s.support_centre[0], s.support_centre[1]),
-                       QPointF(s.zmp[0], s.zmp[1]), QPointF(s.cop[0], s.cop[1]), s.inside(),
+                       QPointF(s.zmp[0], s.zmp[1]), QPointF(s.cop[0], s.cop[1]), s.zmp_inside(),
                        std::move(trail));
   }
   updateIndicators(snap, n);
@@ -319,14 +319,18 @@ void LiveSessionScreen::onTick() {
 
 QString LiveSessionScreen::balanceText(const Sample& s) {
   if (s.flags & kSampleFallen) return tr("FALL DETECTED");
-  if (s.inside()) {
-    return tr("Balanced: ZMP inside the support polygon (margin %1 cm)").arg(s.zmp_margin_m * 100, 0, 'f', 1);
+  // b is one-step capturability (core/control/balance_flag.h), told by the XCoM's margin
+  const double margin_cm = s.xcom_margin_m * 100;
+  if (s.balanced()) {
+    return margin_cm >= 0 ? tr("Balanced: XCoM inside the support polygon (margin %1 cm)").arg(margin_cm, 0, 'f', 1)
+                          : tr("Balanced: one step catches the XCoM, %1 cm outside the support polygon")
+                                .arg(-margin_cm, 0, 'f', 1);
   }
   // no loaded contact point: there is no polygon to be outside of (the margin is -inf)
-  if (s.support_points == 0 || !std::isfinite(s.zmp_margin_m)) {
+  if (s.support_points == 0 || !std::isfinite(s.xcom_margin_m)) {
     return tr("OUT OF BALANCE: no foot carries load");
   }
-  return tr("OUT OF BALANCE: ZMP %1 cm outside the support polygon").arg(-s.zmp_margin_m * 100, 0, 'f', 1);
+  return tr("OUT OF BALANCE: XCoM %1 cm outside the support polygon, beyond one step").arg(-margin_cm, 0, 'f', 1);
 }
 
 void LiveSessionScreen::updateIndicators(const SessionSnapshot& snap, std::size_t n) {
@@ -359,7 +363,7 @@ void LiveSessionScreen::updateIndicators(const SessionSnapshot& snap, std::size_
   } else {
     balance_->setText(balanceText(s));
     const QColor colour = (s.flags & kSampleFallen) ? QColor(0xb0, 0x00, 0x20)
-                          : s.inside()              ? QColor(0x2e, 0x7d, 0x32)
+                          : s.balanced()            ? QColor(0x2e, 0x7d, 0x32)
                                                     : QColor(0xe6, 0x51, 0x00);
     setLamp(balance_, true, colour);
   }

@@ -354,10 +354,15 @@ class CanBackendTest : public QObject {
     QVERIFY(std::abs(s.cop.y() - (-0.084887 + (100 * 0.015 + 300 * 0.03) / 400)) < 1e-6);
     QCOMPARE(s.zmp, s.cop);              // no IMU: the CoP stands in
     QCOMPARE(int(s.support.size()), 2);  // two loaded cells: a segment, no area
-    QVERIFY(!s.inside);
+    QVERIFY(!s.zmp_inside);
     QVERIFY(std::isinf(s.zmp_support_scale));
     const double pelvis_z = 0.421546 * std::cos(hip) + 0.40987 * std::cos(hip + knee) + 0.05;
     QVERIFY(std::abs(s.pelvis_pos.z() - pelvis_z) < 1e-6);
+    // b: the XCoM (pelvis odometry, y = 0) lies a few cm beside the right insole's segment,
+    // within the capture distance 0.88 m · e^{-0.2 s · √(g / pelvis height)}
+    QVERIFY(std::abs(s.capture_distance_m - 0.88 * std::exp(-0.2 * std::sqrt(9.81 / pelvis_z))) < 1e-9);
+    QVERIFY2(s.xcom_margin_m < 0 && s.xcom_margin_m > -s.capture_distance_m, qPrintable(QString::number(s.xcom_margin_m)));
+    QVERIFY(s.balanced);
     // cuff -> interaction force in the segment's joint frame
     QCOMPARE(s.force_leg, exo::ForceLeg::kRightShank);
     QCOMPARE(s.force_local.x(), -30.0);
@@ -375,11 +380,19 @@ class CanBackendTest : public QObject {
     rig.sensor(4).SetCuffForce({0, 0, 0});
     Tick(*rig.backend, t, 5, &s);
     QVERIFY(s.support.size() >= 4);
-    QVERIFY(s.inside);
+    QVERIFY(s.zmp_inside);
+    QVERIFY(s.balanced);
     QVERIFY(s.zmp_margin_m > 0.005);
     QVERIFY(s.zmp_support_scale < 0.5);
     QCOMPARE(s.force_leg, exo::ForceLeg::kNone);
     QVERIFY(Has(Drain(*rig.backend), EventType::kPerturbationEnd, "below f_min"));
+
+    // no insole loaded: nothing to step from, b = 0 after the debounce
+    kpa.fill(0);
+    rig.sensor(0).SetInsolePressures(kpa);
+    Tick(*rig.backend, t, 5, &s);
+    QCOMPARE(int(s.support.size()), 0);
+    QVERIFY(!s.balanced && !s.zmp_inside);
 
     // the control-thread calls do not allocate
     g_allocations = 0;

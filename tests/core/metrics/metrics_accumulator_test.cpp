@@ -56,7 +56,7 @@ std::vector<exo::Sample> Session(double duration_s) {
     const bool push = (t >= 3.0 && t < 3.2) || (t >= 7.0 && t < 7.1);
     const double since = t >= 7.0 ? t - 7.0 : t - 3.0;
     s.force_n = (t >= 3.0) ? 50 * std::exp(-since / 0.15) : 2.0;
-    s.flags = (i % 5 == 0 ? 0u : exo::kSampleInside) | (push ? exo::kSamplePerturbed : 0u) |
+    s.flags = (i % 5 == 0 ? 0u : exo::kSampleBalanced) | (push ? exo::kSamplePerturbed : 0u) |
               (i % 11 < 3 ? exo::kSampleAbnormal : 0u) | (i % 11 == 1 ? exo::kSampleCorrected : 0u);
     out.push_back(s);
   }
@@ -100,7 +100,7 @@ class MetricsAccumulatorTest : public QObject {
         s.q[j] = s.q_ref[j] + (i % 2 ? offset[j] : -offset[j]);
       }
       s.flags = (abnormal[i] ? exo::kSampleAbnormal : 0u) |
-                (i == 3 || i == 4 ? 0u : exo::kSampleInside) |
+                (i == 3 || i == 4 ? 0u : exo::kSampleBalanced) |
                 (i == 0 || i >= 8 ? exo::kSampleFallen : 0u);
       s.phase = std::fmod(0.3 * i, 1.0);  // wraps after samples 3 and 6 (0.9 -> 0.2, 1.8 -> 0.1)
       s.pelvis_x_m = 2.0 + 0.05 * i;

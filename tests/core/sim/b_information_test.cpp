@@ -3,10 +3,12 @@
 //
 // Falls: the shipped model standing in quiet stance (PD-held, sim_test_support.h), pushed over in
 // 28 seeded ways (direction, magnitude, segment, instant, duration), plus pushed walking. The
-// unperturbed criterion is measured on standing: under whole-body position control of the
+// unperturbed criterion is measured here on standing: under whole-body position control of the
 // reference the walking model falls within about 1 s (an open-loop humanoid), so its share
-// is reported, not asserted (see the qInfo lines). The walking BDMG does not meet it: b = 0 in
-// 98 % of its upright samples (evaluate's b_information; models/bdmg/MODEL_CARD.md says why).
+// is reported, not asserted (see the qInfo lines). Steady walking is the shipped BDMG's:
+// tests/app/shipped_model_test.cpp asserts b = 0 in under 10 % of it (evaluate's b_information
+// measures it over 20 episodes). b is one-step capturability (core/control/balance_flag.h);
+// until session 6 it was "cart-table ZMP inside the polygon", 0 in 98 % of that walk.
 #include <QtTest>
 
 #include <algorithm>
@@ -53,7 +55,7 @@ Trace Run(ExoSimulation& sim, double max_s) {
       break;
     }
     tr.t.push_back(sim.Time());
-    tr.b.push_back(sim.Balance().inside);
+    tr.b.push_back(sim.Balance().balanced);
   }
   return tr;
 }
@@ -208,9 +210,8 @@ class BInformationTest : public QObject {
     }
   }
 
-  // Reported, not asserted: the walking model under position control falls within ~0.8 s, so
-  // "steady walking" does not exist yet. The share of b = 0 over its samples before the fall
-  // is what the BDMG will have to bring under 10 %.
+  // Reported, not asserted: the walking model under position control falls within ~1 s, so it
+  // has no steady walking to measure (the BDMG's is, in shipped_model_test).
   void walkingShareIsReported() {
     ExoSimulation sim(SimConfig{}, test::WalkingGait());
     std::size_t samples = 0, zeros = 0;

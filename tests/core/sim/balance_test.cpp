@@ -89,7 +89,7 @@ class BalanceTest : public QObject {
     QVERIFY2((b.zmp - b.cop).norm() < 1e-3, qPrintable(QString("|zmp - cop| = %1").arg((b.zmp - b.cop).norm())));
     QVERIFY2((b.zmp - centre).norm() < 1e-3, qPrintable(QString("zmp (%1, %2)").arg(b.zmp.x()).arg(b.zmp.y())));
     QVERIFY2((b.cop - centre).norm() < 1e-3, qPrintable(QString("cop (%1, %2)").arg(b.cop.x()).arg(b.cop.y())));
-    QVERIFY(b.inside_raw && b.inside);
+    QVERIFY(b.zmp_inside_raw && b.zmp_inside);
     // the polygon is the box's 0.2 m square footprint around the centre
     QCOMPARE(b.support_points, 4);
     QCOMPARE(b.support.size(), std::size_t{4});
@@ -131,8 +131,39 @@ class BalanceTest : public QObject {
     const BalanceState& b = est.Update(s.m.get(), s.d.get(), Eigen::Vector3d::Zero());
     QCOMPARE(b.support.size(), std::size_t{0});
     QCOMPARE(b.support_points, 0);
-    QVERIFY(!b.inside_raw && !b.inside);
+    QVERIFY(!b.zmp_inside_raw && !b.zmp_inside);
     QVERIFY(std::abs(b.com_acc.z() + 9.81) < 1e-9);
+    QVERIFY(!b.balanced_raw && !b.balanced);  // no support: nothing to step from
+  }
+
+  // b = one-step capturability (core/control/balance_flag.h): the resting box, CoM 0.1 m high,
+  // ω0 = √(9.81 / 0.1) = 9.90 1/s, may have its XCoM up to 0.88 m · e^{-0.2 · 9.90} = 0.121 m
+  // outside its 0.2 m square. Sliding at v, the XCoM is v / ω0 ahead of the CoM, 0.1 m from the
+  // front edge: b = 1 up to v = (0.1 + 0.121) · 9.90 = 2.19 m/s.
+  void bIsOneStepCapturability_data() {
+    QTest::addColumn<double>("speed");
+    QTest::addColumn<bool>("balanced");
+    QTest::newRow("at rest") << 0.0 << true;
+    QTest::newRow("1 m/s: XCoM inside") << 1.0 << true;
+    QTest::newRow("2.1 m/s: outside, within reach") << 2.1 << true;
+    QTest::newRow("2.3 m/s: beyond reach") << 2.3 << false;
+    QTest::newRow("backward 2.3 m/s") << -2.3 << false;
+  }
+  void bIsOneStepCapturability() {
+    QFETCH(double, speed);
+    QFETCH(bool, balanced);
+    Scene s(kRestingBox);
+    s.Step(500);
+    s.d->qvel[0] = speed;
+    mj_forward(s.m.get(), s.d.get());
+    BalanceEstimator est(s.m.get());
+    const BalanceState& b = est.Update(s.m.get(), s.d.get(), Eigen::Vector3d::Zero());
+    const double omega0 = std::sqrt(9.81 / b.com.z());
+    QVERIFY(std::abs(b.capture_distance - 0.88 * std::exp(-0.2 * omega0)) < 1e-12);
+    QVERIFY(std::abs(b.capture_distance - 0.121) < 2e-3);
+    QVERIFY2(std::abs(b.xcom_margin - (0.1 - std::abs(speed) / omega0)) < 3e-3, qPrintable(QString::number(b.xcom_margin)));
+    QCOMPARE(b.balanced_raw, balanced);
+    QCOMPARE(b.balanced, balanced);  // a fresh estimator takes the first estimate as is
   }
 
   // The trap of DESIGN.md on a rigid body: a column tipped over its front edge. The CoP is a
@@ -169,7 +200,7 @@ class BalanceTest : public QObject {
   }
 
   // The same with a support polygon that keeps its area: the sole stays flat, the CoP stays
-  // inside it, b (cart-table) goes to 0 before the pendulum hits the floor.
+  // inside it, the ZMP flag goes to 0 before the pendulum hits the floor.
   void pendulumOnAFootZmpLeavesTheSoleBeforeTheFall() {
     Scene s(kPendulumOnFoot);
     s.d->qpos[7] = 0.05;  // ankle tilted 0.05 rad forward
@@ -189,14 +220,14 @@ class BalanceTest : public QObject {
       if (i < 10) continue;  // initial settling on the floor
       if (b.support.size() == 4) {
         cop_inside_while_flat = cop_inside_while_flat && b.support.Contains(b.cop);
-        if (!b.inside_raw) ++flat_ticks_outside;
+        if (!b.zmp_inside_raw) ++flat_ticks_outside;
       }
-      if (t_b0 < 0 && !b.inside) t_b0 = s.d->time;
+      if (t_b0 < 0 && !b.zmp_inside) t_b0 = s.d->time;
     }
-    qInfo("pendulum: b = 0 at %.3f s, hits the floor at %.3f s, %d flat-sole ticks with ZMP out", t_b0,
+    qInfo("pendulum: ZMP flag 0 at %.3f s, hits the floor at %.3f s, %d flat-sole ticks with ZMP out", t_b0,
           t_hit, flat_ticks_outside);
     QVERIFY2(t_hit > 0, "the pendulum did not reach the floor");
-    QVERIFY2(t_b0 > 0 && t_b0 < t_hit - 0.1, qPrintable(QString("b = 0 at %1 s, hit at %2 s").arg(t_b0).arg(t_hit)));
+    QVERIFY2(t_b0 > 0 && t_b0 < t_hit - 0.1, qPrintable(QString("ZMP flag 0 at %1 s, hit at %2 s").arg(t_b0).arg(t_hit)));
     QVERIFY2(flat_ticks_outside >= 10, qPrintable(QString("%1 ticks").arg(flat_ticks_outside)));
     QVERIFY(cop_inside_while_flat);
   }
@@ -204,6 +235,7 @@ class BalanceTest : public QObject {
   // The shipped model standing in its neutral pose, pushed backward at the pelvis: the
   // cart-table ZMP leaves the (still two-footed, full-area) polygon long before the fall, and
   // in the last half second the CoP sits on the heel edge while the ZMP is far behind it.
+  // b (capturability) is 1 while it stands and 0 before it falls.
   void pushedExoZmpLeavesBeforeTheFall() {
     SimConfig c;
     ExoSimulation sim(c, test::StandingGait());
@@ -212,7 +244,7 @@ class BalanceTest : public QObject {
          "magnitude_n": 400, "direction": [-1, 0, 0], "duration_s": 0.3}]})");
     sim.SetProtocol(p, 7);
     sim.Reset(0);
-    double t_out = -1, t_fall = -1, t_b0 = -1;
+    double t_out = -1, t_fall = -1, t_zmp0 = -1, t_b0 = -1;
     int late_trap_ticks = 0;
     for (int i = 0; i < 250; ++i) {
       const TickStatus st = sim.Step(test::ZeroTargets());
@@ -223,24 +255,27 @@ class BalanceTest : public QObject {
       }
       QCOMPARE(st, TickStatus::kOk);
       if (sim.Time() < 0.5) {
-        QVERIFY2(sim.Time() < 0.1 || b.inside, qPrintable(QString("b = 0 before the push at %1 s").arg(sim.Time())));
+        QVERIFY2(sim.Time() < 0.1 || b.zmp_inside, qPrintable(QString("ZMP out before the push at %1 s").arg(sim.Time())));
+        QVERIFY2(sim.Time() < 0.1 || b.balanced, qPrintable(QString("b = 0 before the push at %1 s").arg(sim.Time())));
         continue;
       }
-      if (t_out < 0 && b.support.size() >= 3 && !b.inside_raw && b.zmp_margin < -0.02) {
+      if (t_out < 0 && b.support.size() >= 3 && !b.zmp_inside_raw && b.zmp_margin < -0.02) {
         t_out = sim.Time();
         QVERIFY2(b.support.Contains(b.cop), "CoP outside the polygon");
       }
-      if (t_b0 < 0 && !b.inside) t_b0 = sim.Time();
+      if (t_zmp0 < 0 && !b.zmp_inside) t_zmp0 = sim.Time();
+      if (t_b0 < 0 && !b.balanced) t_b0 = sim.Time();
       if (t_fall < 0 && b.support.size() > 0 && Outside(b.support, b.zmp) > 0.05 &&
           Outside(b.support, b.cop) < 2e-3) {
         ++late_trap_ticks;
       }
     }
-    qInfo("pushed exo: ZMP out of the full polygon at %.2f s, b = 0 at %.2f s, fall at %.2f s, %d trap ticks",
-          t_out, t_b0, t_fall, late_trap_ticks);
+    qInfo("pushed exo: ZMP out of the full polygon at %.2f s, ZMP flag 0 at %.2f s, b = 0 at %.2f s, fall at "
+          "%.2f s, %d trap ticks", t_out, t_zmp0, t_b0, t_fall, late_trap_ticks);
     QVERIFY2(t_fall > 0, "a 400 N, 0.3 s backward push did not topple the standing model");
     QVERIFY2(t_out > 0 && t_out < t_fall - 0.3, qPrintable(QString("ZMP out at %1 s, fall at %2 s").arg(t_out).arg(t_fall)));
-    QVERIFY2(t_b0 > 0 && t_b0 < t_fall - 0.3, qPrintable(QString("b = 0 at %1 s, fall at %2 s").arg(t_b0).arg(t_fall)));
+    QVERIFY2(t_zmp0 > 0 && t_zmp0 < t_fall - 0.3, qPrintable(QString("ZMP flag 0 at %1 s, fall at %2 s").arg(t_zmp0).arg(t_fall)));
+    QVERIFY2(t_b0 > 0 && t_b0 < t_fall, qPrintable(QString("b = 0 at %1 s, fall at %2 s").arg(t_b0).arg(t_fall)));
     QVERIFY2(late_trap_ticks >= 5, qPrintable(QString("%1 ticks with ZMP > 5 cm out and CoP on the hull").arg(late_trap_ticks)));
   }
 
@@ -260,25 +295,25 @@ class BalanceTest : public QObject {
     const Eigen::Vector3d none = Eigen::Vector3d::Zero();
     // a fictitious 500 N horizontal force for one estimate: c-ddot 50 m/s^2, ZMP 0.5 m away
     const Eigen::Vector3d glitch(500, 0, 0);
-    QVERIFY(est.Update(s.m.get(), s.d.get(), none).inside);
+    QVERIFY(est.Update(s.m.get(), s.d.get(), none).zmp_inside);
     for (int round = 0; round < 2; ++round) {
       // ticks - 1 glitches in a row: b holds
       for (int k = 0; k + 1 < ticks; ++k) {
         const BalanceState& b = est.Update(s.m.get(), s.d.get(), glitch);
-        QVERIFY(!b.inside_raw);
-        QVERIFY2(b.inside, qPrintable(QString("b flipped after %1 glitch ticks").arg(k + 1)));
+        QVERIFY(!b.zmp_inside_raw);
+        QVERIFY2(b.zmp_inside, qPrintable(QString("b flipped after %1 glitch ticks").arg(k + 1)));
       }
-      QVERIFY(est.Update(s.m.get(), s.d.get(), none).inside);  // the glitch is over
+      QVERIFY(est.Update(s.m.get(), s.d.get(), none).zmp_inside);  // the glitch is over
     }
     // `ticks` in a row: b follows
     for (int k = 0; k < ticks; ++k) est.Update(s.m.get(), s.d.get(), glitch);
-    QVERIFY(!est.State().inside);
+    QVERIFY(!est.State().zmp_inside);
     // and back only after `ticks` good estimates
-    for (int k = 0; k + 1 < ticks; ++k) QVERIFY(!est.Update(s.m.get(), s.d.get(), none).inside);
-    QVERIFY(est.Update(s.m.get(), s.d.get(), none).inside);
+    for (int k = 0; k + 1 < ticks; ++k) QVERIFY(!est.Update(s.m.get(), s.d.get(), none).zmp_inside);
+    QVERIFY(est.Update(s.m.get(), s.d.get(), none).zmp_inside);
     // Reset: the next estimate is taken as is
     est.Reset();
-    QVERIFY(!est.Update(s.m.get(), s.d.get(), glitch).inside);
+    QVERIFY(!est.Update(s.m.get(), s.d.get(), glitch).zmp_inside);
   }
 };
 

@@ -129,9 +129,9 @@ class EnvironmentTest : public QObject {
       const Eigen::Vector2d zmp_rel = sim.Balance().zmp - sim.PelvisPosition().head<2>();
       if (zmp_rel.norm() < 0.9) QVERIFY(std::abs(std::hypot(o[100], o[101]) - zmp_rel.norm()) < 1e-5);
       QVERIFY(std::abs(o[100]) <= 1 && std::abs(o[101]) <= 1);
-      // b: exactly 0 or 1, and the debounced flag
+      // the ZMP flag: exactly 0 or 1, and debounced
       QVERIFY(o[104] == 0.0f || o[104] == 1.0f);
-      QCOMPARE(o[104] == 1.0f, sim.Balance().inside);
+      QCOMPARE(o[104] == 1.0f, sim.Balance().zmp_inside);
       QCOMPARE(o[105], 0.0f);  // no interaction force
       for (int k = 0; k < 4; ++k) QCOMPARE(o[106 + k], 0.0f);
       // phase on the unit circle at 2 pi phase
@@ -201,7 +201,7 @@ class EnvironmentTest : public QObject {
       QVERIFY(t.r_h > 0 && t.r_h <= 1);
       const double r_f = 0.5 * (sim.PelvisPosition().x() - x0);
       QVERIFY(std::abs(t.r_f - r_f) < 1e-12);
-      QCOMPARE(t.r_b, (sim.Balance().inside && r_f > 0.005) ? 1.0 : 0.0);
+      QCOMPARE(t.r_b, (sim.Balance().balanced && r_f > 0.005) ? 1.0 : 0.0);
       QCOMPARE(t.r_s, 1.0);  // no interaction force
       const double total = 1.75 * t.r_h + 0.7 * t.r_f + 0.325 * t.r_b;  // Table 2, training 2
       QVERIFY(std::abs(t.Total(stage) - total) < 1e-12);
@@ -227,7 +227,7 @@ class EnvironmentTest : public QObject {
     QCOMPARE(SimConfig{}.control_dt, 0.02);
     ExoSimulation sim(SimConfig{}, test::StandingGait(test::kQuietStanceLean));
     for (int i = 0; i < 25; ++i) sim.Step(test::StandingTargets(test::kQuietStanceLean));
-    QVERIFY(sim.Balance().inside);
+    QVERIFY(sim.Balance().balanced);
     const double x = sim.PelvisPosition().x();
     const RewardTerms t = ComputeRewards(sim, x - advance_m);
     QVERIFY(std::abs(t.r_f - 0.5 * advance_m) < 1e-12);
@@ -235,10 +235,10 @@ class EnvironmentTest : public QObject {
   }
 
   void balanceRewardNeedsB() {
-    // the walking model under position control leaves the support polygon early on
+    // the walking model under position control soon drifts beyond one step's reach
     ExoSimulation sim(SimConfig{}, test::WalkingGait());
-    StepReferenceWhile(sim, 100, [](const BalanceState& b) { return b.inside; });
-    QVERIFY(!sim.Balance().inside);
+    StepReferenceWhile(sim, 100, [](const BalanceState& b) { return b.balanced; });
+    QVERIFY(!sim.Balance().balanced);
     QCOMPARE(ComputeRewards(sim, sim.PelvisPosition().x() - 0.05).r_b, 0.0);
   }
 

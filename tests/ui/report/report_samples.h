@@ -33,7 +33,7 @@ inline report::TrialInput SyntheticTrial(int64_t id, const std::string& controll
     }
     s.support_points = 4;
     s.zmp_support_scale = i < inside_20 ? 0.1 : (i < inside_20 + inside_100 ? 0.9 : 1.5);
-    if (s.zmp_support_scale <= 1) s.flags |= kSampleInside;
+    if (s.zmp_support_scale <= 1) s.flags |= kSampleBalanced | kSampleZmpInside;
     s.zmp = {0.01 * i, 0.0};
     s.support_centre = {0.01 * i, 0.01};
     s.pelvis_x_m = 0.02 * i;

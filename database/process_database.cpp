@@ -58,7 +58,7 @@ CREATE TABLE transitions (
   right_shank_x REAL, right_shank_z REAL, left_shank_x REAL, left_shank_z REAL,
   command_right_hip REAL, command_left_hip REAL, command_right_knee REAL, command_left_knee REAL,
   nearest_right_hip REAL, nearest_left_hip REAL, nearest_right_knee REAL, nearest_left_knee REAL,
-  inside INTEGER NOT NULL,  -- b_t; b is one-step capturability since session 6
+  inside INTEGER NOT NULL,
   balanced_next INTEGER NOT NULL,
   force_next_n REAL,
   force_leg_next INTEGER NOT NULL,
@@ -80,15 +80,24 @@ CREATE TABLE corrections (
 ) STRICT;
 )sql";
 
-constexpr std::array<Migration, 1> kProcessMigrations = {{
+// recognizer feature spec v2 (core/control/recognizer_input.h): the XCoM, NULL in older rows;
+// `inside` holds b_t, an input since v2 (b is one-step capturability, core/control/balance_flag.h)
+constexpr std::string_view kProcessV2 = R"sql(
+ALTER TABLE transitions ADD COLUMN xcom_x REAL;
+ALTER TABLE transitions ADD COLUMN xcom_y REAL;
+ALTER TABLE transitions ADD COLUMN xcom_margin REAL;
+)sql";
+
+constexpr std::array<Migration, 2> kProcessMigrations = {{
     {1, "dataset runs, transitions, PSO corrections", kProcessV1},
+    {2, "XCoM of recognizer feature spec v2", kProcessV2},
 }};
 
 // transition columns after id, in the order Bind/Read use them
 std::string TransitionColumns() {
   std::string c =
       "run_id, episode, step, sets, time_s, phase, zmp_x, zmp_y, support_centre_x, "
-      "support_centre_y, hull_points";
+      "support_centre_y, xcom_x, xcom_y, xcom_margin, hull_points";
   for (std::string_view n : kJointNames) c += ", q_" + std::string(n);
   c += ", force_x_n, force_y_n, force_z_n, force_leg, force_f_max_n, right_thigh_x, right_thigh_z, "
        "left_thigh_x, left_thigh_z, right_shank_x, right_shank_z, left_shank_x, left_shank_z, "
@@ -97,7 +106,7 @@ std::string TransitionColumns() {
        "balanced_next, force_next_n, force_leg_next, fallen_next";
   return c;
 }
-constexpr int kTransitionColumnCount = 11 + 30 + 5 + 8 + 8 + 5;
+constexpr int kTransitionColumnCount = 14 + 30 + 5 + 8 + 8 + 5;
 
 std::string UtcNow() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -264,6 +273,8 @@ void ProcessDatabase::InsertTransitions(int64_t run_id, std::span<const ProcessS
     bind(p.phase);
     for (double v : in.zmp) bind(v);
     for (double v : in.support_centre) bind(v);
+    for (double v : in.xcom) bind(v);
+    bind(in.xcom_margin);
     bind(in.hull_points);
     for (double q : in.q) bind(q);
     for (double f : in.force) bind(f);
@@ -272,7 +283,7 @@ void ProcessDatabase::InsertTransitions(int64_t run_id, std::span<const ProcessS
     for (double c : in.segment_centre) bind(c);
     for (double x : in.command) bind(x);
     for (double y : in.nearest) bind(y);
-    bind(p.balanced ? 1 : 0);
+    bind(in.balanced ? 1 : 0);
     bind(p.balanced_next ? 1 : 0);
     bind(p.force_next_n);
     bind(static_cast<int>(p.force_leg_next));
@@ -334,6 +345,15 @@ std::vector<StoredTransition> ProcessDatabase::LoadTransitions(
     in.zmp = {s.Double(k), s.Double(k + 1)};
     in.support_centre = {s.Double(k + 2), s.Double(k + 3)};
     k += 4;
+    if (s.IsNull(k + 2)) {
+      throw DatabaseError("file " + path_ + ": transition " + std::to_string(t.id) + " of dataset run " +
+                          std::to_string(t.run_id) +
+                          " has no XCoM: it was collected before recognizer feature spec v2 (and "
+                          "with the ZMP-based b); collect the dataset again");
+    }
+    in.xcom = {s.Double(k), s.Double(k + 1)};
+    in.xcom_margin = s.Double(k + 2);
+    k += 3;
     in.hull_points = static_cast<int>(s.Int64(k++));
     for (double& q : in.q) q = s.Double(k++);
     for (double& f : in.force) f = s.Double(k++);
@@ -342,7 +362,7 @@ std::vector<StoredTransition> ProcessDatabase::LoadTransitions(
     for (double& c : in.segment_centre) c = s.Double(k++);
     for (double& x : in.command) x = s.Double(k++);
     for (double& y : in.nearest) y = s.Double(k++);
-    p.balanced = s.Int64(k++) != 0;
+    in.balanced = s.Int64(k++) != 0;
     p.balanced_next = s.Int64(k++) != 0;
     p.force_next_n = s.Double(k++);
     p.force_leg_next = LegFromInt(s.Int64(k++));

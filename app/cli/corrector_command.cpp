@@ -61,6 +61,13 @@ std::vector<std::size_t> AbnormalIndices(const LoadedTransitions& data, const Re
   return out;
 }
 
+// The stored PSO corrections made with `rec` (CorrectionRecord::recognizer is its tag).
+std::vector<CorrectionRecord> CorrectionsOf(const ProcessDatabase& db, const Recognizer& rec) {
+  std::vector<CorrectionRecord> out = db.LoadCorrections();
+  std::erase_if(out, [&](const CorrectionRecord& c) { return c.recognizer != rec.tag; });
+  return out;
+}
+
 int Train(const Args& args) {
   if (!args.Has("db")) throw UsageError("--db FILE is required");
   const std::string db_path = args.String("db", "");
@@ -85,8 +92,10 @@ int Train(const Args& args) {
   const Recognizer rec = LoadRecognizer(rec_dir);
   const LoadedTransitions data = LoadAll(db, kBalanceSet | kComplianceSet);
   std::vector<std::size_t> candidates = AbnormalIndices(data, rec);
+  // PSO results of another recognizer scored other networks: they are run again (and replaced)
+  const std::vector<CorrectionRecord> corrections = CorrectionsOf(db, rec);
   std::unordered_set<int64_t> done;
-  for (const CorrectionRecord& c : db.LoadCorrections()) done.insert(c.transition_id);
+  for (const CorrectionRecord& c : corrections) done.insert(c.transition_id);
   std::mt19937_64 rng(DeriveSeed({seed, 21}));
   std::shuffle(candidates.begin(), candidates.end(), rng);
   std::cerr << candidates.size() << " abnormal transitions of " << data.samples.size() << ", "
@@ -142,7 +151,7 @@ int Train(const Args& args) {
   std::vector<std::array<double, kExoJointCount>> targets;
   std::vector<int64_t> keys;
   double stored_terminated = 0, stored_gain = 0;
-  for (const CorrectionRecord& c : db.LoadCorrections()) {
+  for (const CorrectionRecord& c : CorrectionsOf(db, rec)) {
     auto it = by_id.find(c.transition_id);
     if (it == by_id.end()) continue;
     samples.push_back(data.samples[it->second]);
@@ -219,7 +228,7 @@ int Evaluate(const Args& args) {
   double mae = 0, identity = 0, f_x = 0, f_pso = 0, f_hat = 0;
   int64_t n = 0, flagged_x = 0, flagged_hat = 0, flagged_pso = 0;
   double forward_seconds = 0;
-  for (const CorrectionRecord& c : db.LoadCorrections()) {
+  for (const CorrectionRecord& c : CorrectionsOf(db, rec)) {
     auto it = by_id.find(c.transition_id);
     if (it == by_id.end() || !IsTestEpisode(data.keys[it->second], fraction, split_seed)) continue;
     const RecognizerInput& in = data.samples[it->second].input;

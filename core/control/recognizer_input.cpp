@@ -40,6 +40,10 @@ void FillRecognizerInput(const RobotState& s, const std::array<double, kExoJoint
   } else {
     out->support_centre = {0.0, 0.0};
   }
+  const Eigen::Vector2d xcom = heading * (s.xcom - pelvis);
+  out->xcom = {std::clamp(xcom.x(), -1.0, 1.0), std::clamp(xcom.y(), -1.0, 1.0)};
+  out->xcom_margin = std::clamp(s.xcom_margin_m, -1.0, 1.0);  // -inf (no support) -> -1
+  out->balanced = s.balanced;
   out->hull_points = static_cast<int>(s.support.size());
   out->q = s.q;
   out->force = {s.force_local.x(), s.force_local.y(), s.force_local.z()};
@@ -59,6 +63,10 @@ float* WriteBalanceState(const RecognizerInput& in, float* o) {
   *o++ = static_cast<float>(in.zmp[1]);
   *o++ = static_cast<float>(in.support_centre[0]);
   *o++ = static_cast<float>(in.support_centre[1]);
+  *o++ = static_cast<float>(in.xcom[0]);
+  *o++ = static_cast<float>(in.xcom[1]);
+  *o++ = static_cast<float>(in.xcom_margin);
+  *o++ = in.balanced ? 1.0f : 0.0f;
   *o++ = static_cast<float>(in.hull_points);
   for (double q : in.q) *o++ = static_cast<float>(q);
   return o;

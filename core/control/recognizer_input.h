@@ -8,7 +8,16 @@
 // RecognizerInput (raw values, SI units):
 //   M_B  zmp            cart-table ZMP − pelvis, heading frame (yaw removed), x, y, m; ±1 m clip
 //        support_centre support-polygon centroid − pelvis, heading frame, m (0, 0 if airborne)
+//        xcom           XCoM − pelvis, heading frame, m; ±1 m clip                         (v2)
+//        xcom_margin    signed distance of the XCoM to the polygon edge (+ inside), m, clipped
+//                       to ±1 m (−1 if airborne)                                           (v2)
+//        balanced       b_t, the balance flag now (1, 0)                                    (v2)
 //        hull_points    number of vertices of the support polygon's convex hull
+//        Decision (v2, session 6): b is one-step capturability of the XCoM
+//        (core/control/balance_flag.h), which depends on the CoM's velocity, and it is
+//        debounced, so b_{t+1} depends on b_t. The paper's M_B (ZMP, centre, hull points, joint
+//        angles) holds neither, so v1's balance network could not see what its label is made
+//        of (94.1 % held-out, 96 % wanted). The XCoM, its margin and b_t are added.
 //        q              all 30 joint angles, rad (model order, core/gait/joints.h)
 //   M_S  force          interaction force (F_x, F_y, F_z) in the loaded segment's joint frame, N
 //        force_leg      the force-bearing segment (ForceLeg; kNone when no force acts)
@@ -23,10 +32,11 @@
 //                       joint angles (L2 over the four), ExoJoint order, rad
 //   (not a feature)     f_max of the loaded segment, N (RobotState::force_f_max)
 //
-// Feature vectors of spec v1 (floats, in this order):
-//   balance    (39) = zmp 2, support_centre 2, hull_points 1, q 30 | X 4
+// Feature vectors of spec v2 (floats, in this order):
+//   balance    (43) = zmp 2, support_centre 2, xcom 2, xcom_margin 1, balanced 1, hull_points 1,
+//                     q 30 | X 4
 //   compliance (19) = force 3, force_leg one-hot 4 (all 0 for kNone), segment_centre 8 | X 4
-//   corrector  (58) = balance M_B 35 | compliance M_S 15 | X 4 | Y 4
+//   corrector  (62) = balance M_B 39 | compliance M_S 15 | X 4 | Y 4
 // X is last in the balance and compliance vectors (kBalanceCommandOffset,
 // kComplianceCommandOffset): the PSO rewrites only those four rows per particle.
 //
@@ -51,8 +61,8 @@
 namespace exo {
 
 /// Version of the recognizer / corrector input layout. Bump on any change of the features.
-inline constexpr uint32_t kRecognizerSpecVersion = 1;
-inline constexpr int kBalanceStateSize = 35;     ///< M_B
+inline constexpr uint32_t kRecognizerSpecVersion = 2;
+inline constexpr int kBalanceStateSize = 39;     ///< M_B
 inline constexpr int kComplianceStateSize = 15;  ///< M_S
 inline constexpr int kBalanceFeatureCount = kBalanceStateSize + 4;
 inline constexpr int kComplianceFeatureCount = kComplianceStateSize + 4;
@@ -75,6 +85,9 @@ struct RecognizerInput {
   // M_B
   std::array<double, 2> zmp{};
   std::array<double, 2> support_centre{};
+  std::array<double, 2> xcom{};
+  double xcom_margin = 0;
+  bool balanced = false;  ///< b_t
   int hull_points = 0;
   std::array<double, kJointCount> q{};
   // M_S
@@ -95,7 +108,7 @@ void FillRecognizerInput(const RobotState& state, const std::array<double, kExoJ
 /// Strap centres (x, z) of the four segments from the joint angles (file comment), ForceLeg order.
 std::array<double, 8> SegmentCentresFromAngles(const std::array<double, kJointCount>& q) noexcept;
 
-/// Writes the spec-v1 feature vectors (kBalanceFeatureCount / kComplianceFeatureCount /
+/// Writes the spec-v2 feature vectors (kBalanceFeatureCount / kComplianceFeatureCount /
 /// kCorrectorFeatureCount floats). Never allocate.
 void BalanceFeatures(const RecognizerInput& in, float* out) noexcept;
 void ComplianceFeatures(const RecognizerInput& in, float* out) noexcept;

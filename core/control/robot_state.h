@@ -24,6 +24,7 @@ struct RobotState {
   Eigen::Matrix3d pelvis_rot = Eigen::Matrix3d::Identity();  ///< pelvis to world
   Eigen::Vector2d zmp = Eigen::Vector2d::Zero();   ///< cart-table ZMP
   Eigen::Vector2d cop = Eigen::Vector2d::Zero();   ///< centre of pressure
+  Eigen::Vector2d xcom = Eigen::Vector2d::Zero();  ///< extrapolated CoM c + ċ/ω0 (Hof 2005)
   ConvexPolygon support;                           ///< support polygon
   Eigen::Vector2d support_centre = Eigen::Vector2d::Zero();
   double zmp_support_scale = 0;                    ///< see ConvexPolygon::SupportScale

@@ -342,6 +342,7 @@ void CanBackend::FillBalance(const JointActuals& a, const SensorActuals& sensors
   s->zmp_margin_m = sup.support.SignedDistance(s->zmp);
   const double omega0 = std::sqrt(9.81 / std::max(0.3, pelvis_z_));
   const Eigen::Vector2d xcom(pelvis_x_ + pelvis_vx_ / omega0, 0);
+  s->xcom = xcom;
   s->xcom_margin_m = sup.support.SignedDistance(xcom);
   s->zmp_inside = zmp_inside_.Update(sup.support.Contains(s->zmp));
   s->capture_distance_m = CaptureDistance(omega0, options_.capture);

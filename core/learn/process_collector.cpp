@@ -95,7 +95,6 @@ CollectionStats CollectTransitions(ExoEnvironment& env, const PolicyModel& polic
         s.sets = sets;
         s.time_s = sim.Time();
         s.phase = sim.Phase();
-        s.balanced = state.balanced;
       }
       const StepResult r = env.Step(action.data(), raw.data());
       ++stats.steps;

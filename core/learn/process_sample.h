@@ -41,7 +41,6 @@ struct ProcessSample {
   double time_s = 0;      ///< simulation time at t, s
   double phase = 0;       ///< reference phase at t, [0, 1)
   RecognizerInput input;  ///< M_B, M_S, X, Y at t
-  bool balanced = false;  ///< b_t (for analysis; not a network input; column `inside`)
   // labels
   bool balanced_next = false;  ///< g: b at t + 1 (paper's "balance state at the next time step")
   double force_next_n = 0;     ///< |F| at t + 1, N

@@ -51,7 +51,7 @@ RecognizerDataset MakeBalanceDataset(std::span<const ProcessSample> samples,
     d.episode_keys.push_back(keys[picked[static_cast<std::size_t>(k)]]);
     d.abnormal.push_back(s.ImbalanceNext() ? 1 : 0);
     d.leg_now.push_back(s.input.force_leg);
-    d.abnormal_now.push_back(s.balanced ? 0 : 1);
+    d.abnormal_now.push_back(s.input.balanced ? 0 : 1);
   }
   return d;
 }

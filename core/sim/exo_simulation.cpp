@@ -336,6 +336,7 @@ void ExoSimulation::FillState(RobotState* s) const {
   s->zmp_support_scale = b.support_scale;
   s->zmp_margin_m = b.zmp_margin;
   s->xcom_margin_m = b.xcom_margin;
+  s->xcom = b.xcom;
   s->capture_distance_m = b.capture_distance;
   s->zmp_inside = b.zmp_inside;
   s->balanced = b.balanced;

@@ -31,6 +31,8 @@ ProcessSample MakeSample(int episode, int step) {
   s.phase = 0.125 * (step % 8);
   s.input.zmp = {0.001 * x, -0.002 * x};
   s.input.support_centre = {0.003 * x, 0.25};
+  s.input.xcom = {0.125 + 0.001 * x, -0.0625};
+  s.input.xcom_margin = -0.5 + 0.004 * x;
   s.input.hull_points = step % 6;
   for (std::size_t j = 0; j < kJointCount; ++j)
     s.input.q[j] = 0.01 * static_cast<double>(j) + 0.0001 * x;
@@ -41,7 +43,7 @@ ProcessSample MakeSample(int episode, int step) {
     s.input.segment_centre[k] = -0.01 * static_cast<double>(k) - 0.001 * x;
   s.input.command = {0.1, -0.2, 0.3 + 0.001 * x, 0.4};
   s.input.nearest = {-0.1, 0.2, 0.5, 0.0625};
-  s.balanced = step % 3 == 0;
+  s.input.balanced = step % 3 == 0;
   s.balanced_next = step % 4 == 0;
   s.force_next_n = 50.0 + 10 * step;
   s.force_leg_next = static_cast<ForceLeg>(step % 5 - 1);
@@ -57,6 +59,8 @@ void Compare(const ProcessSample& a, const ProcessSample& b) {
   QCOMPARE(a.phase, b.phase);
   QCOMPARE(a.input.zmp, b.input.zmp);
   QCOMPARE(a.input.support_centre, b.input.support_centre);
+  QCOMPARE(a.input.xcom, b.input.xcom);
+  QCOMPARE(a.input.xcom_margin, b.input.xcom_margin);
   QCOMPARE(a.input.hull_points, b.input.hull_points);
   QCOMPARE(a.input.q, b.input.q);
   QCOMPARE(a.input.force, b.input.force);
@@ -65,7 +69,7 @@ void Compare(const ProcessSample& a, const ProcessSample& b) {
   QCOMPARE(a.input.segment_centre, b.input.segment_centre);
   QCOMPARE(a.input.command, b.input.command);
   QCOMPARE(a.input.nearest, b.input.nearest);
-  QCOMPARE(a.balanced, b.balanced);
+  QCOMPARE(a.input.balanced, b.input.balanced);
   QCOMPARE(a.balanced_next, b.balanced_next);
   QCOMPARE(a.force_next_n, b.force_next_n);
   QCOMPARE(a.force_leg_next, b.force_leg_next);
@@ -98,7 +102,7 @@ class DatasetSinkTest : public QObject {
     std::vector<ProcessSample> written;
     {
       ProcessDatabase db(Path(dir_));
-      QCOMPARE(db.schema_version(), 1);
+      QCOMPARE(db.schema_version(), 2);
       SqliteDatasetSink sink(db);
       DatasetSink& generic = sink;  // what core/learn sees
       const int64_t run = generic.BeginRun(Run(ProcessSource::kTraining4));
@@ -144,6 +148,29 @@ class DatasetSinkTest : public QObject {
     const auto read = db.LoadTransitions();
     QVERIFY(std::isnan(read[0].sample.input.zmp[0]));
     QVERIFY(std::isnan(read[0].sample.force_next_n));
+  }
+
+  // rows collected before feature spec v2 have no XCoM (and labels of the ZMP-based b): loading
+  // them names the run and what to do, and leaves the file as it was
+  void rowsWithoutTheXcomAreRefused() {
+    ProcessDatabase db(Path(dir_));
+    SqliteDatasetSink sink(db);
+    sink.BeginRun(Run(ProcessSource::kTraining3));
+    const std::vector<ProcessSample> two{MakeSample(0, 0), MakeSample(0, 1)};
+    sink.Write(two);
+    db.Exec("UPDATE transitions SET xcom_x = NULL, xcom_y = NULL, xcom_margin = NULL WHERE step = 1");
+    try {
+      db.LoadTransitions();
+      QFAIL("rows without the XCoM were loaded");
+    } catch (const DatabaseError& e) {
+      const QString what = QString::fromUtf8(e.what());
+      QVERIFY2(what.contains("of dataset run 1 has no XCoM") && what.contains("feature spec v2") &&
+                   what.contains("collect the dataset again"),
+               e.what());
+    }
+    Statement count = db.Prepare("SELECT count(*) FROM transitions");
+    QVERIFY(count.Step());
+    QCOMPARE(count.Int64(0), int64_t{2});
   }
 
   void writeBeforeBeginRunIsRefused() {

@@ -309,6 +309,9 @@ class OptimalGaitControllerTest : public QObject {
             .data(),
         4);
     tick.state.support_centre = Eigen::Vector2d(5.0, 2.05);
+    tick.state.xcom = Eigen::Vector2d(4.8, 2.3);
+    tick.state.xcom_margin_m = -0.35;
+    tick.state.balanced = true;
     tick.state.force_leg = ForceLeg::kLeftShank;
     tick.state.force_local = Eigen::Vector3d(30, 0, -5);
     tick.state.force_f_max = 65;
@@ -319,6 +322,10 @@ class OptimalGaitControllerTest : public QObject {
     QVERIFY(std::abs(in.zmp[0] - 0.1) < 1e-12 && std::abs(in.zmp[1]) < 1e-12);
     QVERIFY(std::abs(in.support_centre[0] - 0.05) < 1e-12 &&
             std::abs(in.support_centre[1]) < 1e-12);
+    // XCoM 0.3 m ahead (world +y), 0.2 m left (world -x)
+    QVERIFY(std::abs(in.xcom[0] - 0.3) < 1e-12 && std::abs(in.xcom[1] - 0.2) < 1e-12);
+    QCOMPARE(in.xcom_margin, -0.35);
+    QVERIFY(in.balanced);
     QCOMPARE(in.hull_points, 4);
     QCOMPARE(in.q, tick.state.q);
     QCOMPARE(in.force_leg, ForceLeg::kLeftShank);
@@ -345,13 +352,27 @@ class OptimalGaitControllerTest : public QObject {
                static_cast<float>(x[static_cast<std::size_t>(e)]));
       QCOMPARE(s[static_cast<std::size_t>(kComplianceCommandOffset + e)],
                static_cast<float>(x[static_cast<std::size_t>(e)]));
-      QCOMPARE(k[static_cast<std::size_t>(50 + e)],
+      QCOMPARE(k[static_cast<std::size_t>(kBalanceStateSize + kComplianceStateSize + e)],
                static_cast<float>(x[static_cast<std::size_t>(e)]));
-      QCOMPARE(k[static_cast<std::size_t>(54 + e)],
+      QCOMPARE(k[static_cast<std::size_t>(kBalanceStateSize + kComplianceStateSize + 4 + e)],
                static_cast<float>(in.nearest[static_cast<std::size_t>(e)]));
     }
+    // M_B: ZMP, centre, XCoM, margin, hull points, q
+    QCOMPARE(b[4], 0.3f);
+    QCOMPARE(b[5], 0.2f);
+    QCOMPARE(b[6], -0.35f);
+    QCOMPARE(b[7], 1.0f);
+    QCOMPARE(b[8], 4.0f);
+    QCOMPARE(b[9], static_cast<float>(tick.state.q[0]));
     QCOMPARE(s[3 + 3], 1.0f);  // one-hot: left shank
     QCOMPARE(s[3 + 0] + s[3 + 1] + s[3 + 2], 0.0f);
+    // airborne: no polygon, margin -inf, clipped to -1 m; a far XCoM clipped to ±1 m
+    tick.state.support = ConvexPolygon();
+    tick.state.xcom_margin_m = -std::numeric_limits<double>::infinity();
+    tick.state.xcom = Eigen::Vector2d(5.0, 4.5);
+    FillRecognizerInput(tick.state, x, *Gait(), &in);
+    QCOMPARE(in.xcom_margin, -1.0);
+    QCOMPARE(in.xcom[0], 1.0);
   }
 
   void sessionRecordsFlaggedAndCorrectedTicks() {

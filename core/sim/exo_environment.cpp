@@ -47,6 +47,7 @@ void ExoEnvironment::Reset(uint64_t seed, float* observation) {
   if (config_.friction_low > 0) {
     sim_.SetFriction(std::uniform_real_distribution<double>(config_.friction_low, config_.stage.friction)(rng_));
   }
+  exo_position_ = config_.exo_position_share > 0 && unit(rng_) < config_.exo_position_share;
   sim_.Reset(phase);
   steps_ = 0;
   heading_ = PelvisYaw();
@@ -85,6 +86,12 @@ StepResult ExoEnvironment::Step(const float* action, float* observation) {
   }
   const double previous_x = sim_.PelvisPosition().x();
   ActionToTargets(sim_.Reference(), action, &targets_);
+  if (exo_position_) {  // as PositionController does
+    for (std::size_t j : kExoJointIndex) {
+      targets_.q[j] = sim_.Reference().q[j];
+      targets_.qd[j] = sim_.Reference().qd[j];
+    }
+  }
   const TickStatus status = sim_.Step(targets_);
   last_ = ComputeRewards(sim_, previous_x, config_.balance_shaping_m);
   ++steps_;

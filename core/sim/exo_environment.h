@@ -56,6 +56,11 @@ struct ExoEnvironmentConfig {
   double friction_low = 0;
   /// Training only: σ of the shaped r_b (ComputeRewards), m; 0 = the paper's binary r_b.
   double balance_shaping_m = 0;
+  /// Training only: share of episodes in which the exoskeleton's four joints track the
+  /// reference (position control) whatever the policy commands for them, so that the policy's
+  /// other 26 joints, the wearer model under every controller, learn to keep the balance when
+  /// the exoskeleton does not follow them. Not in the paper; 0 = off.
+  double exo_position_share = 0;
 };
 
 /// Environment implementation; one per rollout worker thread.
@@ -70,6 +75,8 @@ class ExoEnvironment final : public Environment {
   /// Reward terms of the last step.
   const RewardTerms& LastRewards() const { return last_; }
   ExoSimulation& Simulation() { return sim_; }
+  /// Whether this episode's exo joints track the reference (exo_position_share).
+  bool ExoPositionEpisode() const { return exo_position_; }
 
  private:
   void Observe(float* observation);
@@ -84,6 +91,7 @@ class ExoEnvironment final : public Environment {
   RewardTerms last_;
   int steps_ = 0, max_steps_ = 0;
   double heading_ = 0, speed_ = 0;  // walking heading (rad) and speed (m/s)
+  bool exo_position_ = false;       // this episode's exo joints track the reference
 };
 
 }  // namespace exo

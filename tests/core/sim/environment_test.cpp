@@ -487,6 +487,49 @@ class EnvironmentTest : public QObject {
     QCOMPARE(fixed.Simulation().Config().friction, 1.7);
   }
 
+  // --exo-position-share: in such an episode the exo joints track the reference whatever the
+  // policy commands for them; the wearer's joints still follow the policy
+  void exoPositionEpisodesIgnoreTheExoCommands() {
+    Act zero{}, exo{}, wearer{};
+    exo[kExoJointIndex[0]] = 1.0f;               // right hip target +kActionPositionScale
+    exo[kJointCount + kExoJointIndex[2]] = 1.0f;  // right knee target velocity
+    wearer[0] = 1.0f;                             // chest x
+    // whether the two actions lead to different states (share 0 or 1: every episode alike)
+    const auto differs = [&](double share, const Act& other) {
+      ExoEnvironmentConfig c = Config();
+      c.exo_position_share = share;
+      ExoEnvironment a(c, test::WalkingGait()), b(c, test::WalkingGait());
+      Obs oa, ob;
+      a.Reset(9, oa.data());
+      b.Reset(9, ob.data());
+      if (a.ExoPositionEpisode() != (share == 1.0)) qFatal("share %g drew the wrong episode kind", share);
+      for (int i = 0; i < 5; ++i) {
+        a.Step(zero.data(), oa.data());
+        b.Step(other.data(), ob.data());
+      }
+      return !Same(oa, ob);
+    };
+    QVERIFY(!differs(1.0, exo));
+    QVERIFY(differs(1.0, wearer));
+    QVERIFY(differs(0.0, exo));
+    // the share: about half of 200 seeded episodes, the same episodes on every draw
+    ExoEnvironmentConfig c = Config();
+    c.exo_position_share = 0.5;
+    ExoEnvironment env(c, test::WalkingGait());
+    Obs o;
+    int position = 0;
+    for (uint64_t seed = 1; seed <= 200; ++seed) {
+      env.Reset(seed, o.data());
+      position += env.ExoPositionEpisode() ? 1 : 0;
+    }
+    QVERIFY2(position > 80 && position < 120, qPrintable(QString::number(position)));
+    env.Reset(7, o.data());
+    const bool again = env.ExoPositionEpisode();
+    env.Reset(8, o.data());
+    env.Reset(7, o.data());
+    QCOMPARE(env.ExoPositionEpisode(), again);
+  }
+
   void nonFiniteActionsCountAsZero() {
     ExoEnvironment a(Config(), test::WalkingGait()), b(Config(), test::WalkingGait());
     Obs oa, ob;

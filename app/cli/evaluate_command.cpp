@@ -140,7 +140,10 @@ int Evaluate(const std::vector<std::string>& argv) {
   j["b_information"] = {
       {"falls", static_cast<int>(p.falls)},
       {"falls_with_b0_in_last_second_pct", p.falls > 0 ? 100.0 * p.falls_with_b0 / p.falls : 0.0},
-      {"b0_share_upright_pct", p.samples_upright > 0 ? 100.0 * p.b0_samples_upright / p.samples_upright : 0.0}};
+      // over the episodes that stayed up; null when none did (no steady walk to measure)
+      {"b0_share_upright_pct", p.samples_upright > 0 ? nlohmann::json(100.0 * p.b0_samples_upright / p.samples_upright)
+                                                     : nlohmann::json()},
+      {"upright_samples", static_cast<int64_t>(p.samples_upright)}};
   j["per_episode"] = per_episode;
 
   // §5.3 compliance check: 40 N at 2 s (--compliance-at) on the right thigh, from phase 0; an

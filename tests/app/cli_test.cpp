@@ -173,6 +173,12 @@ class CliTest : public QObject {
     }
     QCOMPARE(j["fall_rate"].toDouble(), fallen / 2.0);
     QCOMPARE(j["safety_stop_rate"].toDouble(), stopped / 2.0);
+    // b's share over the episodes that stayed up: none may have, then there is no share
+    const QJsonObject b = j["b_information"].toObject();
+    QCOMPARE(b["falls"].toInt(), fallen);
+    const int upright = b["upright_samples"].toInt();
+    QCOMPARE(b["b0_share_upright_pct"].isNull(), upright == 0);
+    if (upright > 0) QVERIFY(b["b0_share_upright_pct"].toDouble() >= 0 && b["b0_share_upright_pct"].toDouble() <= 100);
     QCOMPARE(j["tracking_error_rad"].toObject().size(), 4);
     QCOMPARE(j["zmp_support_pct"].toObject().size(), 5);
     const QJsonObject c = j["compliance"].toObject();

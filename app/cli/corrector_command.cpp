@@ -92,7 +92,8 @@ int Train(const Args& args) {
   const Recognizer rec = LoadRecognizer(rec_dir);
   const LoadedTransitions data = LoadAll(db, kBalanceSet | kComplianceSet);
   std::vector<std::size_t> candidates = AbnormalIndices(data, rec);
-  // PSO results of another recognizer scored other networks: they are run again (and replaced)
+  // PSO results of another recognizer scored other networks: they do not count (a transition
+  // optimised again gets its result replaced)
   const std::vector<CorrectionRecord> corrections = CorrectionsOf(db, rec);
   std::unordered_set<int64_t> done;
   for (const CorrectionRecord& c : corrections) done.insert(c.transition_id);

@@ -1,5 +1,7 @@
 #include "ui/report/report_pdf.h"
 
+#include "core/control/balance_flag.h"
+
 #include <QCoreApplication>
 #include <QFontMetricsF>
 #include <QPageLayout>
@@ -193,6 +195,13 @@ void SummaryPage(Page& pg, const TrialComparison& c, const ReportInfo& info) {
       [](const ControllerSummary& s) { return Fmt(s.session_peak_force_n, 1); });
   pg.table(Columns(170, std::min(130.0, (pg.width() - 170) / std::max<std::size_t>(n, 1)), n),
            ControllerHeader(c, QString()), rows);
+  pg.text(QCoreApplication::translate(
+              "ReportPdf",
+              "b = 0 (out of balance): no foot carries load, or the extrapolated centre of mass "
+              "lies beyond one recovery step (%1 m reach, %2 s swing) of the support polygon.")
+              .arg(CaptureConfig{}.step_reach_m, 0, 'f', 2)
+              .arg(CaptureConfig{}.step_time_s, 0, 'f', 2),
+          QColor(70, 70, 70));
 
   pg.heading(QCoreApplication::translate("ReportPdf", "Trials"), 1.05);
   rows.clear();

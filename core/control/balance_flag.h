@@ -61,8 +61,6 @@ class DebouncedFlag {
     }
     return value_;
   }
-  /// Latest debounced value.
-  bool Value() const { return value_; }
 
  private:
   int ticks_;

@@ -13,12 +13,12 @@
 //                       to ±1 m (−1 if airborne)                                           (v2)
 //        balanced       b_t, the balance flag now (1, 0)                                    (v2)
 //        hull_points    number of vertices of the support polygon's convex hull
+//        q              all 30 joint angles, rad (model order, core/gait/joints.h)
 //        Decision (v2, session 6): b is one-step capturability of the XCoM
 //        (core/control/balance_flag.h), which depends on the CoM's velocity, and it is
 //        debounced, so b_{t+1} depends on b_t. The paper's M_B (ZMP, centre, hull points, joint
 //        angles) holds neither, so v1's balance network could not see what its label is made
 //        of (94.1 % held-out, 96 % wanted). The XCoM, its margin and b_t are added.
-//        q              all 30 joint angles, rad (model order, core/gait/joints.h)
 //   M_S  force          interaction force (F_x, F_y, F_z) in the loaded segment's joint frame, N
 //        force_leg      the force-bearing segment (ForceLeg; kNone when no force acts)
 //        segment_centre thigh and shank strap centres of both legs in their joint frames, (x, z),

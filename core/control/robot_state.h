@@ -30,7 +30,6 @@ struct RobotState {
   double zmp_support_scale = 0;                    ///< see ConvexPolygon::SupportScale
   double zmp_margin_m = 0;                         ///< + inside
   double xcom_margin_m = 0;                        ///< + inside
-  double capture_distance_m = 0;                   ///< XCoM margin down to which b = 1
   bool zmp_inside = false;                         ///< ZMP inside the polygon (debounced)
   bool balanced = false;                           ///< b: capturable in one step (debounced,
                                                    ///< core/control/balance_flag.h)

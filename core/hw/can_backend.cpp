@@ -345,7 +345,6 @@ void CanBackend::FillBalance(const JointActuals& a, const SensorActuals& sensors
   s->xcom = xcom;
   s->xcom_margin_m = sup.support.SignedDistance(xcom);
   s->zmp_inside = zmp_inside_.Update(sup.support.Contains(s->zmp));
-  s->capture_distance_m = CaptureDistance(omega0, options_.capture);
   s->balanced = balanced_.Update(Capturable(sup.support, s->xcom_margin_m, omega0, options_.capture));
   const bool right_loaded = load[0] > min_load;
   touchdowns_.Update(right_loaded, t);

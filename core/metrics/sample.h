@@ -17,7 +17,7 @@ enum class ForceLeg : int8_t { kNone = -1, kRightThigh = 0, kLeftThigh = 1, kRig
 /// Bit flags of a sample.
 enum SampleFlags : uint32_t {
   kSampleBalanced = 1u << 0,      ///< b = 1: capturable in one step (core/control/balance_flag.h;
-                                  ///< before session 6 this bit was "ZMP inside", then b)
+                                  ///< records before session 6 hold the ZMP-based b here)
   kSampleAbnormal = 1u << 1,      ///< recognizer flagged the controller's command
   kSampleCorrected = 1u << 2,     ///< the corrector replaced the command
   kSamplePerturbed = 1u << 3,     ///< a perturbation force acts this tick

@@ -27,7 +27,7 @@ struct BalanceState {
   int support_points = 0;    ///< loaded contact points in the hull input
   double capture_distance = 0;  ///< how far out the XCoM may lie with b = 1 (CaptureDistance), m
   bool zmp_inside_raw = false;  ///< ZMP inside the polygon this instant
-  bool zmp_inside = false;      ///< zmp_inside_raw debounced (observation, Table 11 is per sample)
+  bool zmp_inside = false;      ///< zmp_inside_raw debounced (the observation's element 104)
   bool balanced_raw = false;    ///< one step can still capture the body (Capturable) this instant
   bool balanced = false;        ///< b: balanced_raw debounced (DESIGN: jumps when contacts change)
 };

@@ -26,8 +26,8 @@ struct RewardTerms {
 /// Computes the reward terms after a step; `previous_x` is the pelvis x before it.
 /// `balance_shaping_m` = 0 is the paper's binary r_b. A positive value (m) is a training
 /// decision, not in the paper: r_b = exp(-(d/σ)²) while the pelvis advances as fast, d the
-/// distance of the ZMP outside the support polygon (0 inside, so r_b = 1 where b = 1), σ this
-/// value. The binary r_b pays nothing while b = 0, which is nearly always here (model card).
+/// distance of the ZMP outside the support polygon (0 inside), σ this value. It was tried
+/// (session 5) while b was ZMP-based and almost always 0, so the binary r_b paid nothing.
 RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x, double balance_shaping_m = 0);
 
 /// Settings of the environment.
@@ -45,8 +45,8 @@ struct ExoEnvironmentConfig {
   /// course_filter_s (the pelvis swings ±0.4 rad within a step); they start at the reset's yaw
   /// and at the reference's speed. Not in the paper: its r_f is 0.4 % of the return, too weak
   /// to hold a heading (an unlimited policy walks in curves), and its progress reward r_b
-  /// needs b = 1, which the walk rarely has (model card), so a stage-4 policy learns to step
-  /// in place under the interaction forces.
+  /// needed b = 1, which the walk rarely had while b was ZMP-based (before session 6; model
+  /// card), so a stage-4 policy learned to step in place under the interaction forces.
   double heading_limit_rad = 0;  ///< end beyond ±this heading about +x, rad; 0 = off
   double min_speed_mps = 0;      ///< end below this walking speed along +x, m/s; 0 = off
   double course_filter_s = 1.0;  ///< time constant of the walking heading and speed, s

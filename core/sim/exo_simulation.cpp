@@ -337,7 +337,6 @@ void ExoSimulation::FillState(RobotState* s) const {
   s->zmp_margin_m = b.zmp_margin;
   s->xcom_margin_m = b.xcom_margin;
   s->xcom = b.xcom;
-  s->capture_distance_m = b.capture_distance;
   s->zmp_inside = b.zmp_inside;
   s->balanced = b.balanced;
   s->force_local = interaction_.LocalForce();

@@ -360,8 +360,8 @@ class CanBackendTest : public QObject {
     QVERIFY(std::abs(s.pelvis_pos.z() - pelvis_z) < 1e-6);
     // b: the XCoM (pelvis odometry, y = 0) lies a few cm beside the right insole's segment,
     // within the capture distance 0.88 m · e^{-0.2 s · √(g / pelvis height)}
-    QVERIFY(std::abs(s.capture_distance_m - 0.88 * std::exp(-0.2 * std::sqrt(9.81 / pelvis_z))) < 1e-9);
-    QVERIFY2(s.xcom_margin_m < 0 && s.xcom_margin_m > -s.capture_distance_m, qPrintable(QString::number(s.xcom_margin_m)));
+    const double capture_distance = 0.88 * std::exp(-0.2 * std::sqrt(9.81 / pelvis_z));
+    QVERIFY2(s.xcom_margin_m < 0 && s.xcom_margin_m > -capture_distance, qPrintable(QString::number(s.xcom_margin_m)));
     QVERIFY(s.balanced);
     // cuff -> interaction force in the segment's joint frame
     QCOMPARE(s.force_leg, exo::ForceLeg::kRightShank);

@@ -479,7 +479,7 @@ void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
 }
 
 void GaugePage(QPainter& p, Page& pg, const TrialComparison& c) {
-  pg.heading(QCoreApplication::translate("ReportPdf", "Support-domain gauge over time"), 1.05);
+  pg.heading(QCoreApplication::translate("ReportPdf", "Support-domain gauge and balance state over time"), 1.05);
   pg.text(QCoreApplication::translate(
               "ReportPdf",
               "The smallest k/100 whose scaled polygon holds the ZMP (≤ 1: inside the "
@@ -507,7 +507,23 @@ void GaugePage(QPainter& p, Page& pg, const TrialComparison& c) {
     t1 = std::max(t1, t->samples.back().time_s);
   }
   spec.range = QRectF(t0, 0, std::max(t1 - t0, 0.1), 2.5);
-  drawPlot(p, QRectF(0, pg.y(), pg.width(), std::min(pg.height() - pg.y(), pg.height() * 0.5)), spec);
+  const double h = std::min(pg.height() - pg.y(), pg.height() * 0.45);
+  drawPlot(p, QRectF(0, pg.y(), pg.width(), h), spec);
+
+  // the balance state over time (the paper's Figures 9-10): one band per controller
+  PlotSpec b;
+  b.title = QCoreApplication::translate("ReportPdf", "Balance state b over time (Figures 9–10)");
+  b.x_label = QCoreApplication::translate("ReportPdf", "time, s");
+  b.y_label = QCoreApplication::translate("ReportPdf", "b (low 0, high 1), one band per controller");
+  const std::size_t n = c.controllers.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const TrialResult* t = c.plotTrial(c.controllers[i].controller);
+    const double band = 1.5 * static_cast<double>(n - 1 - i);
+    b.series.push_back(Series(*t, TrialLabel(*t), controllerColour(t->controller, static_cast<int>(i)),
+                              [band](const Sample& x) { return band + (x.balanced() ? 1.0 : 0.0); }));
+  }
+  b.range = QRectF(t0, -0.25, std::max(t1 - t0, 0.1), 1.5 * static_cast<double>(n));
+  drawPlot(p, QRectF(0, pg.y() + h + 12, pg.width(), std::min(pg.height() - pg.y() - h - 12, pg.height() * 0.4)), b);
 }
 
 }  // namespace

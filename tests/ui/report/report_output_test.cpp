@@ -110,7 +110,8 @@ class ReportOutputTest : public QObject {
     // headings, table headers, the joint table (QT_TRANSLATE_NOOP), plot titles, axes, legends
     for (const char* s : {"Trials", "Support domain", "Joint", "Right hip", "Left knee",
                           "%1 % support domain", "Whole trial", "time, s", "|F|, N", "reference",
-                          "%1 (session %2%3)", "Support-domain gauge over time"}) {
+                          "%1 (session %2%3)", "Support-domain gauge and balance state over time",
+                          "Balance state b over time (Figures 9–10)"}) {
       QVERIFY2(translator.asked.contains(QString::fromUtf8(s)), s);
     }
     // controller names are data, not text

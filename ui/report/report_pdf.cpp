@@ -478,7 +478,8 @@ void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
   }
 }
 
-void GaugePage(QPainter& p, Page& pg, const TrialComparison& c) {
+// the ZMP gauge and the balance state b over time, one trial per controller
+void GaugeAndBalancePage(QPainter& p, Page& pg, const TrialComparison& c) {
   pg.heading(QCoreApplication::translate("ReportPdf", "Support-domain gauge and balance state over time"), 1.05);
   pg.text(QCoreApplication::translate(
               "ReportPdf",
@@ -571,7 +572,7 @@ void writeComparisonPdf(const TrialComparison& c, const ReportInfo& info, const 
   next();
   ZmpPage(p, pg, c);
   next();
-  GaugePage(p, pg, c);
+  GaugeAndBalancePage(p, pg, c);
   if (!p.end()) throw std::runtime_error("writing the PDF '" + path.toStdString() + "' failed");
 }
 

@@ -13,9 +13,10 @@
 //   e^{ω0 t}: after a recovery step's swing time T it lies d·e^{ω0 T} outside, d = −margin.
 // - The step catches it if that is within the step's reach R of the polygon's edge. So
 //   b = 1 ⇔ a loaded polygon exists and margin ≥ −R·e^{−ω0 T} (the capture distance).
-// - R and T are physiological, set before any figure was measured: R = the model's leg length
-//   (hip to sole, 0.88 m), T = 0.2 s, a fast reactive swing. No loaded contact (a flight
-//   phase, a fall) is b = 0.
+// - R and T are physiological: R = the model's leg length (hip to sole, 0.88 m), T = 0.2 s, a
+//   fast reactive swing. They were chosen after the walk's XCoM margins had been looked at, so
+//   the model card gives the share of b = 0 for other capture distances too. No loaded contact
+//   (a flight phase, a fall) is b = 0.
 // The ZMP-in-polygon flag is still computed (the observation's element 104, Table 11's
 // proportions), as `zmp_inside`.
 

@@ -17,8 +17,8 @@
 //   fast reactive swing. They were chosen after the walk's XCoM margins had been looked at, so
 //   the model card gives the share of b = 0 for other capture distances too. No loaded contact
 //   (a flight phase, a fall) is b = 0.
-// The ZMP-in-polygon flag is still computed (the observation's element 104, Table 11's
-// proportions), as `zmp_inside`.
+// The cart-table ZMP is still what Table 11's proportions use, and its in-polygon flag
+// (`zmp_inside`) is still the observation's element 104.
 
 #include "core/geometry/convex_polygon.h"
 

@@ -52,12 +52,9 @@ class DebouncedFlag {
   }
   /// One estimate; returns the debounced value.
   bool Update(bool raw) {
-    if (fresh_ || raw == value_) {
-      if (fresh_) value_ = raw;
-      fresh_ = false;
-      disagree_ = 0;
-    } else if (++disagree_ >= ticks_) {
+    if (fresh_ || raw == value_ || ++disagree_ >= ticks_) {
       value_ = raw;
+      fresh_ = false;
       disagree_ = 0;
     }
     return value_;

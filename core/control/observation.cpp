@@ -60,4 +60,11 @@ void ReferenceTargets(const GaitState& reference, JointTargets* targets) {
   targets->qd = reference.qd;
 }
 
+void ExoReferenceTargets(const GaitState& reference, JointTargets* targets) {
+  for (std::size_t j : kExoJointIndex) {
+    targets->q[j] = reference.q[j];
+    targets->qd[j] = reference.qd[j];
+  }
+}
+
 }  // namespace exo

@@ -63,5 +63,8 @@ void BuildObservation(const RobotState& state, const GaitState& reference, doubl
 void ActionToTargets(const GaitState& reference, const float* action, JointTargets* targets);
 /// Targets equal to the reference (position control of all 30 joints).
 void ReferenceTargets(const GaitState& reference, JointTargets* targets);
+/// The four exoskeleton joints' targets equal to the reference (the paper's position control);
+/// the wearer's 26 are left as they are. No allocation.
+void ExoReferenceTargets(const GaitState& reference, JointTargets* targets);
 
 }  // namespace exo

@@ -1,4 +1,5 @@
 #include "core/control/controller.h"
+#include "core/control/observation.h"
 
 namespace exo {
 
@@ -9,10 +10,7 @@ void ReferenceWearer::Compute(const ControlInput& in, JointTargets* targets) noe
 
 ControlStatus PositionController::Compute(const ControlInput& in, JointTargets* targets,
                                           uint32_t* flags) noexcept {
-  for (std::size_t j : kExoJointIndex) {
-    targets->q[j] = in.reference.q[j];
-    targets->qd[j] = in.reference.qd[j];
-  }
+  ExoReferenceTargets(in.reference, targets);
   *flags = 0;
   return ControlStatus::kOk;
 }

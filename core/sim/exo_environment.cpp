@@ -86,12 +86,7 @@ StepResult ExoEnvironment::Step(const float* action, float* observation) {
   }
   const double previous_x = sim_.PelvisPosition().x();
   ActionToTargets(sim_.Reference(), action, &targets_);
-  if (exo_position_) {  // as PositionController does
-    for (std::size_t j : kExoJointIndex) {
-      targets_.q[j] = sim_.Reference().q[j];
-      targets_.qd[j] = sim_.Reference().qd[j];
-    }
-  }
+  if (exo_position_) ExoReferenceTargets(sim_.Reference(), &targets_);  // as PositionController
   const TickStatus status = sim_.Step(targets_);
   last_ = ComputeRewards(sim_, previous_x, config_.balance_shaping_m);
   ++steps_;

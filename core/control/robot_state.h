@@ -37,7 +37,7 @@ struct RobotState {
   double force_n = 0;                              ///< |F|, the paper's f_x
   double force_f_max = 300;                        ///< f_max of the loaded segment, N
   ForceLeg force_leg = ForceLeg::kNone;
-  bool perturbed = false;                          ///< a perturbation acts
+  bool perturbed = false;                          ///< a push or interaction force acted in the last tick
   bool fallen = false;                             ///< DESIGN.md "Fall"
   int touchdowns = 0;                              ///< right-foot touchdowns since start
 };

@@ -140,6 +140,7 @@ void ExoSimulation::Reset(double phase) {
   balance_.Update(m, d, applied_force_);
   scheduler_.Reset(protocol_seed_);
   fired_count_ = 0;
+  perturbed_tick_ = false;
   fallen_ = false;
   touchdowns_.Reset();
 }
@@ -249,6 +250,8 @@ TickStatus ExoSimulation::Step(const JointTargets& targets) {
   mjData* d = data_.get();
   fired_count_ = scheduler_.Empty() ? 0 : scheduler_.Update(time_, Cycles(), ExoFlexion(), fired_);
   StartFiredEvents();
+  // before the substeps: an interaction that reaches its aim within this tick still acted in it
+  perturbed_tick_ = PushActive() || interaction_.Active();
   for (int s = 0; s < substeps_; ++s) {
     ComputeTorques(targets);
     ApplyExternalForces();
@@ -343,7 +346,7 @@ void ExoSimulation::FillState(RobotState* s) const {
   s->force_n = interaction_.Magnitude();
   s->force_f_max = interaction_.FMax();
   s->force_leg = interaction_.Leg();
-  s->perturbed = PushActive() || interaction_.Active();
+  s->perturbed = perturbed_tick_;
   s->fallen = fallen_;
   s->touchdowns = touchdowns_.Count();
 }

@@ -166,6 +166,7 @@ class ExoSimulation {
   long long ticks_ = 0;
   Eigen::Vector3d applied_force_ = Eigen::Vector3d::Zero();
   GaitState reference_;
+  bool perturbed_tick_ = false;  ///< a push or interaction force acted during the last tick
   bool fallen_ = false;
   TouchdownCounter touchdowns_;
   uint64_t protocol_seed_ = 0;

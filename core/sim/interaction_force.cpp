@@ -68,6 +68,7 @@ double InteractionForceModel::Start(const mjData* d, ForceLeg leg, double f_r) {
   aim_ = Eigen::Vector2d(x_aim, -std::sqrt(std::max(0.0, r * r - x_aim * x_aim)));
   leg_ = leg;
   elapsed_ = 0;
+  push_sign_ = aim_.x() > p.x() ? 1 : aim_.x() < p.x() ? -1 : 0;
   local_force_ = Eigen::Vector3d(k * (aim_.x() - p.x()), 0, k * (aim_.y() - p.y()));
   return f_x;
 }
@@ -81,7 +82,10 @@ void InteractionForceModel::Update(const mjData* d, double dt) {
   const double magnitude = local_force_.norm();
   if (magnitude > FMax()) local_force_ *= FMax() / magnitude;
   elapsed_ += dt;
-  if (magnitude < config_.f_min || elapsed_ >= config_.timeout_s) Stop();
+  // reached: the segment got to the aim, or passed it between two steps (sampled at 50 Hz, a
+  // swing of 3 rad/s moves the thigh centre 14 mm per step, more than f_min / k = 2.5 mm)
+  const bool reached = push_sign_ * (aim_.x() - p.x()) <= 0;
+  if (magnitude < config_.f_min || reached || elapsed_ >= config_.timeout_s) Stop();
 }
 
 void InteractionForceModel::Stop() {

@@ -27,7 +27,10 @@ struct InteractionForceConfig {
 /// sagittal (y ignored). Initialisation (§5.2): F_r is clipped to [F_xmin, F_xmax] from the arc
 /// extremes (thigh: hip angle in [-1.57, 1] rad, shank: knee angle in [0, 1.57] rad, in this
 /// project's convention), x_aim = x + F_x / k, z_aim = -sqrt(r^2 - x_aim^2); afterwards
-/// F = k (p_aim - p). Decision (the paper is silent): the interaction ends when |F| < f_min or
+/// F = k (p_aim - p). Decision (the paper is silent): the interaction ends when |F| < f_min, when
+/// the segment centre has reached or passed the aim along x (the wearer got where they wanted;
+/// session 7: sampled per control step, a swinging thigh passed through the aim between two
+/// steps, and the strap then pulled it back with up to f_max for the rest of timeout_s), or
 /// after timeout_s. Decision (the paper is silent): |F| saturates at the segment's f_max. The
 /// strap law alone lets the force grow with the gait, since the aim stays fixed in the parent
 /// frame while the walk moves the segment: a shank started at 65 N reached 500 N within 0.1 s
@@ -76,6 +79,7 @@ class InteractionForceModel {
   Eigen::Vector2d aim_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d local_force_ = Eigen::Vector3d::Zero();
   double elapsed_ = 0;
+  double push_sign_ = 0;  ///< sign of x_aim - x at the start: the side the aim lies on
 };
 
 }  // namespace exo

@@ -197,8 +197,9 @@ class InteractionForceTest : public QObject {
     const double start = l == ForceLeg::kLeftThigh ? -0.2 : 0.6;
     pose.Set(a.joint, start);
     f.Start(pose.d.get(), l, -0.5 * f_max);
-    // the walk swings the segment 0.6 rad on: the strap law alone would give k * 0.6 r >> f_max
-    pose.Move(a.joint, start + 0.6);
+    // F_x < 0 puts the aim at larger theta; the walk swings the segment 0.6 rad the other way:
+    // the strap law alone would give k * 0.6 r >> f_max
+    pose.Move(a.joint, start - 0.6);
     f.Update(pose.d.get(), 0.02);
     QVERIFY(f.Active());
     QVERIFY2(std::abs(f.Magnitude() - f_max) < 1e-9, qPrintable(Num(f.Magnitude())));
@@ -211,15 +212,21 @@ class InteractionForceTest : public QObject {
 
   void releaseBelowFMin_data() {
     QTest::addColumn<double>("force");  // |F| left after the move, N
+    QTest::addColumn<double>("side");   // -1 short of the aim, +1 beyond it
     QTest::addColumn<bool>("active");
-    QTest::newRow("at the aim") << 0.0 << false;
-    QTest::newRow("8 N") << 8.0 << false;
-    QTest::newRow("just below f_min") << 9.9 << false;
-    QTest::newRow("just above f_min") << 10.1 << true;
-    QTest::newRow("15 N") << 15.0 << true;
+    QTest::newRow("at the aim") << 0.0 << -1.0 << false;
+    QTest::newRow("8 N short") << 8.0 << -1.0 << false;
+    QTest::newRow("just below f_min, short") << 9.9 << -1.0 << false;
+    QTest::newRow("just above f_min, short") << 10.1 << -1.0 << true;
+    QTest::newRow("15 N short") << 15.0 << -1.0 << true;
+    // passed through the aim between two steps: |F| went through 0 on the way
+    QTest::newRow("just above f_min, beyond") << 10.1 << 1.0 << false;
+    QTest::newRow("15 N beyond") << 15.0 << 1.0 << false;
+    QTest::newRow("80 N beyond") << 80.0 << 1.0 << false;
   }
   void releaseBelowFMin() {
     QFETCH(double, force);
+    QFETCH(double, side);
     QFETCH(bool, active);
     Pose pose;
     InteractionForceModel f(pose.m.get());
@@ -227,10 +234,12 @@ class InteractionForceTest : public QObject {
     pose.Set(a.joint, 0.6);
     const Expected e = Initialise(a, 0.6, -50);
     f.Start(pose.d.get(), ForceLeg::kLeftShank, -50);
-    // a chord of |F|/k from the aim along the arc: 2 r sin(delta / 2) = |F| / k
+    // a chord of |F|/k from the aim along the arc: 2 r sin(delta / 2) = |F| / k. F_x < 0 moves
+    // the aim to smaller x, i.e. larger theta: short of it is below theta_aim, beyond it above
     const double theta_aim = -std::asin(e.x_aim / a.r);
+    QVERIFY(theta_aim > 0.6);
     const double delta = 2 * std::asin(force / kK / (2 * a.r));
-    pose.Move(a.joint, theta_aim + delta);
+    pose.Move(a.joint, theta_aim + side * delta);
     f.Update(pose.d.get(), 0.02);
     QCOMPARE(f.Active(), active);
     if (active) {
@@ -335,6 +344,28 @@ class InteractionForceTest : public QObject {
     QVERIFY(s.perturbed);
     QCOMPARE(s.force_leg, ForceLeg::kLeftThigh);
     QVERIFY(std::abs(s.force_n - sim.Interaction().Magnitude()) < 1e-12);
+  }
+
+  // an interaction that ends within its first tick (here below f_min at once; in the walk, a
+  // thigh that swings through a near aim) still acted during that tick: its sample says so
+  void interactionEndedWithinItsTickStillMarksItPerturbed() {
+    ExoSimulation sim(SimConfig{}, test::StandingGait());
+    sim.SetProtocol(Protocol::FromJson(R"({"name": "touch", "events": [{"trigger": {"type": "time",
+        "at_s": 0.2}, "segment": "left_thigh", "kind": "interaction", "magnitude_n": 8,
+        "direction": [1, 0, 0]}]})"), 1);
+    sim.Reset(0);
+    while (sim.Time() < 0.19) sim.Step(test::ZeroTargets());
+    RobotState s;
+    sim.FillState(&s);
+    QVERIFY(!s.perturbed);
+    sim.Step(test::ZeroTargets());
+    QVERIFY(!sim.Interaction().Active());
+    sim.FillState(&s);
+    QVERIFY(s.perturbed);
+    QCOMPARE(s.force_n, 0.0);
+    sim.Step(test::ZeroTargets());
+    sim.FillState(&s);
+    QVERIFY(!s.perturbed);
   }
 };
 

@@ -1,11 +1,15 @@
 // exobalance-cli evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S]
-//   [--seed N] [--friction F] [--wearer W] [--compliance-at S] [--assist A] [--json]
+//   [--seed N] [--friction F] [--wearer W] [--compliance-at S] [--compliance-phases N] [--assist A]
+//   [--json]
 // --assist A: the training assist at strength A (SimConfig::assist), to see how far a policy is
 // from walking alone; never part of a figure (default 0).
 // Deterministic controller, episodes from seeded random initial phases on flat ground, plus the
 // compliance check of §5.3 (resources/protocols/compliance_check.json: 40 N on the right thigh)
-// from phase 0 ("compliance"), and the same check from 8 start phases ("compliance_trials").
-// A time to below 10 N is counted within the 3 s of the force curve; null if it takes longer.
+// from phase 0 ("compliance"), and the same check from N evenly spaced start phases
+// (--compliance-phases, default 8; "compliance_trials"). A time to below 10 N is counted within
+// the 3 s of the force curve; null if it takes longer. Two means: over the trials that got below
+// 10 N, and over all trials with the others counted as 3 s ("mean_time_censored_3s_s"), which
+// compares policies that succeed in different numbers of trials.
 
 #include <cmath>
 #include <iostream>
@@ -47,8 +51,6 @@ struct ComplianceTrial {
   nlohmann::json curve = nlohmann::json::array();  // [time s, force N]
 };
 
-constexpr int kComplianceTrials = 8;
-
 // `c` carries the compliance protocol, its event moved to `at_s`.
 ComplianceTrial RunComplianceTrial(app::SimulatedSessionOptions c, std::shared_ptr<const ReferenceGait> gait,
                                    double phase, double at_s) {
@@ -73,10 +75,14 @@ nlohmann::json TimeJson(double t) { return t >= 0 ? nlohmann::json(t) : nlohmann
 }  // namespace
 
 int Evaluate(const std::vector<std::string>& argv) {
-  const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer", "compliance-at", "assist"},
+  const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer", "compliance-at",
+                   "compliance-phases", "assist"},
                   {"json"});
   const int episodes = static_cast<int>(args.Integer("episodes", 20, 1, 10000));
   const uint64_t seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
+  // the compliance check's options are read before any episode runs: a bad value costs nothing
+  const double compliance_at = args.Number("compliance-at", 2.0, 0.1, 5.0);
+  const int phases = static_cast<int>(args.Integer("compliance-phases", 8, 1, 1000));
   app::SimulatedSessionOptions o;
   o.controller = args.String("controller", "bdmg");
   o.model_path = args.Optional("model");
@@ -148,7 +154,6 @@ int Evaluate(const std::vector<std::string>& argv) {
 
   // §5.3 compliance check: 40 N at 2 s (--compliance-at) on the right thigh, from phase 0; an
   // earlier instant compares policies that do not stay up for 2 s
-  const double compliance_at = args.Number("compliance-at", 2.0, 0.1, 5.0);
   app::SimulatedSessionOptions c = o;
   c.protocol = Protocol::Load(std::string(EXO_RESOURCE_DIR) + "/protocols/compliance_check.json");
   c.protocol->events.at(0).at_lo_s = c.protocol->events.at(0).at_hi_s = compliance_at;
@@ -159,21 +164,22 @@ int Evaluate(const std::vector<std::string>& argv) {
                      {"fell", check.fell},
                      {"time_to_below_10n_s", TimeJson(check.time_to_below_s)},
                      {"force_curve", check.curve}};
-  // one trial depends on where in the gait the force lands: the same check from 8 phases
+  // one trial depends on where in the gait the force lands: the same check from N phases
   nlohmann::json times = nlohmann::json::array();
   int met = 0;
   double sum = 0;
-  for (int k = 0; k < kComplianceTrials; ++k) {
-    const ComplianceTrial t = RunComplianceTrial(c, gait, static_cast<double>(k) / kComplianceTrials, compliance_at);
+  for (int k = 0; k < phases; ++k) {
+    const ComplianceTrial t = RunComplianceTrial(c, gait, static_cast<double>(k) / phases, compliance_at);
     times.push_back(TimeJson(t.time_to_below_s));
     if (t.time_to_below_s >= 0) {
       ++met;
       sum += t.time_to_below_s;
     }
   }
-  j["compliance_trials"] = {{"start_phases", kComplianceTrials},
+  j["compliance_trials"] = {{"start_phases", phases},
                             {"below_10n_within_3s", met},
                             {"mean_time_to_below_10n_s", met > 0 ? nlohmann::json(sum / met) : nlohmann::json()},
+                            {"mean_time_censored_3s_s", (sum + 3.0 * (phases - met)) / phases},
                             {"time_to_below_10n_s", times}};
   if (args.Flag("json")) {
     std::cout << j.dump() << "\n";

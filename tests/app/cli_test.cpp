@@ -66,6 +66,9 @@ class CliTest : public QObject {
     QTest::newRow("compliance check too late")
         << QStringList{"evaluate", "--controller", "position", "--compliance-at", "9"}
         << QStringList{"--compliance-at", "9"};
+    QTest::newRow("no compliance phases")
+        << QStringList{"evaluate", "--controller", "position", "--compliance-phases", "0"}
+        << QStringList{"--compliance-phases", "0"};
     QTest::newRow("assist above 1") << QStringList{"evaluate", "--controller", "position", "--assist", "2"}
                                     << QStringList{"--assist", "2"};
     QTest::newRow("unknown joint group")
@@ -202,6 +205,10 @@ class CliTest : public QObject {
     }
     QCOMPARE(trials["below_10n_within_3s"].toInt(), met);
     QCOMPARE(trials["mean_time_to_below_10n_s"].isNull(), met == 0);
+    // the censored mean counts the trials that stayed above 10 N as 3 s
+    double censored = 0;
+    for (const QJsonValue& t : times) censored += t.isNull() ? 3.0 : t.toDouble();
+    QVERIFY(std::abs(trials["mean_time_censored_3s_s"].toDouble() - censored / 8) < 1e-9);
   }
 
   void framesAreWrittenAsPng() {

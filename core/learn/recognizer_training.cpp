@@ -189,9 +189,9 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
   meta["train_seconds"] = report.seconds;
   meta["test"] = MetricsJson(test);
   if (!balance) {
-    meta["abnormal_definition"] = "f_{t+1} > min(f_max of the segment, 180 N)";
+    meta["abnormal_definition"] = "f_{t+1} >= min(f_max of the segment, 180 N)";
   } else {
-    meta["abnormal_definition"] = "b_{t+1} = 0 (ZMP outside the support polygon, debounced)";
+    meta["abnormal_definition"] = "b_{t+1} = 0 (not capturable in one step, debounced; core/control/balance_flag.h)";
   }
   model.set_metadata(meta.dump());
 

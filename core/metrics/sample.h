@@ -20,7 +20,7 @@ enum SampleFlags : uint32_t {
                                   ///< records before session 6 hold the ZMP-based b here)
   kSampleAbnormal = 1u << 1,      ///< recognizer flagged the controller's command
   kSampleCorrected = 1u << 2,     ///< the corrector replaced the command
-  kSamplePerturbed = 1u << 3,     ///< a perturbation force acts this tick
+  kSamplePerturbed = 1u << 3,     ///< a perturbation force acted during this tick
   kSampleFallen = 1u << 4,        ///< fall detected (DESIGN.md "Fall")
   kSampleSafetyHold = 1u << 5,    ///< the safety supervisor overrode the command
   kSampleZmpInside = 1u << 6,     ///< cart-table ZMP inside the support polygon (debounced)
@@ -44,7 +44,9 @@ struct Sample {
   double pelvis_x_m = 0;         ///< pelvis forward position
   double pelvis_z_m = 0;         ///< pelvis height
   std::array<double, 3> force{};  ///< interaction force (N), segment's joint frame
-  double force_n = 0;             ///< |force|, the paper's f_x
+  double force_n = 0;             ///< |force|, the paper's f_x, as it stands at the end of the
+                                  ///< tick: an interaction that starts and ends within one tick
+                                  ///< shows only in kSamplePerturbed and the session events
   ForceLeg force_leg = ForceLeg::kNone;
   uint32_t flags = 0;             ///< SampleFlags
 

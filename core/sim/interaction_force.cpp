@@ -84,11 +84,20 @@ void InteractionForceModel::Update(const mjData* d, double dt) {
   elapsed_ += dt;
   // reached: the segment got to the aim, or passed it between two steps (sampled at 50 Hz, a
   // swing of 3 rad/s moves the thigh centre 14 mm per step, more than f_min / k = 2.5 mm)
-  const bool reached = push_sign_ * (aim_.x() - p.x()) <= 0;
-  if (magnitude < config_.f_min || reached || elapsed_ >= config_.timeout_s) Stop();
+  if (push_sign_ * (aim_.x() - p.x()) <= 0) {
+    End(InteractionEnd::kAimReached);
+  } else if (magnitude < config_.f_min) {
+    End(InteractionEnd::kBelowFMin);
+  } else if (elapsed_ >= config_.timeout_s) {
+    End(InteractionEnd::kTimeout);
+  }
 }
 
-void InteractionForceModel::Stop() {
+void InteractionForceModel::End(InteractionEnd why) {
+  if (Active()) {
+    ++ended_count_;
+    last_end_ = why;
+  }
   leg_ = ForceLeg::kNone;
   local_force_.setZero();
   elapsed_ = 0;

@@ -2,6 +2,7 @@
 // Human-exoskeleton interaction force of paper §5.2 (DESIGN.md "Interaction force").
 
 #include <array>
+#include <cstdint>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -10,6 +11,21 @@
 #include "core/metrics/sample.h"
 
 namespace exo {
+
+/// Why the last interaction ended.
+enum class InteractionEnd : uint8_t { kNone, kBelowFMin, kAimReached, kTimeout, kStopped };
+
+/// Event-log text for an InteractionEnd.
+constexpr const char* InteractionEndText(InteractionEnd why) {
+  switch (why) {
+    case InteractionEnd::kBelowFMin: return "interaction force below f_min";
+    case InteractionEnd::kAimReached: return "interaction ended: the leg reached the wearer's aim";
+    case InteractionEnd::kTimeout: return "interaction ended: timed out";
+    case InteractionEnd::kStopped: return "interaction released";
+    case InteractionEnd::kNone: break;
+  }
+  return "interaction ended";
+}
 
 /// Parameters of the strap model. Defaults are the paper's (§2.2, §5.2).
 struct InteractionForceConfig {
@@ -48,7 +64,11 @@ class InteractionForceModel {
   /// when |F| < f_min or on timeout. `dt` in s.
   void Update(const mjData* d, double dt);
   /// Ends the interaction now (episode reset, operator release).
-  void Stop();
+  void Stop() { End(InteractionEnd::kStopped); }
+  /// Interactions ended since construction, and why the last one did (event log; any thread
+  /// that owns the model, no allocation).
+  uint32_t EndedCount() const { return ended_count_; }
+  InteractionEnd LastEnd() const { return last_end_; }
   /// Adds the current force to d->xfrc_applied at the segment centre. Returns the world force.
   Eigen::Vector3d Apply(mjData* d) const;
 
@@ -72,6 +92,7 @@ class InteractionForceModel {
     double radius = 0, theta_xmin = 0, theta_xmax = 0;
   };
   const Segment& Seg(ForceLeg leg) const { return segments_[static_cast<int>(leg)]; }
+  void End(InteractionEnd why);
 
   InteractionForceConfig config_;
   std::array<Segment, 4> segments_;
@@ -80,6 +101,8 @@ class InteractionForceModel {
   Eigen::Vector3d local_force_ = Eigen::Vector3d::Zero();
   double elapsed_ = 0;
   double push_sign_ = 0;  ///< sign of x_aim - x at the start: the side the aim lies on
+  uint32_t ended_count_ = 0;
+  InteractionEnd last_end_ = InteractionEnd::kNone;
 };
 
 }  // namespace exo

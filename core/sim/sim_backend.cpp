@@ -7,6 +7,7 @@ namespace exo {
 SimBackend::SimBackend(std::unique_ptr<ExoSimulation> sim, double start_phase)
     : sim_(std::move(sim)), qpos_(sim_->Model()->nq) {
   sim_->Reset(start_phase);
+  ends_seen_ = sim_->Interaction().EndedCount();
   PublishQpos();
 }
 
@@ -59,11 +60,12 @@ std::size_t SimBackend::TakeEvents(SessionEvent* out, std::size_t max) noexcept 
                                   static_cast<int32_t>(sim_->Fired(k)), r.magnitude_n);
   }
   pending_fired_ = 0;
-  const bool active = sim_->Interaction().Active();
-  if (interaction_was_active_ && !active && n < max) {
-    out[n++] = SessionEvent::Make(t, EventType::kPerturbationEnd, "interaction force below f_min");
+  // counted, not edge-detected: an interaction may start and end within one tick
+  const InteractionForceModel& f = sim_->Interaction();
+  if (f.EndedCount() != ends_seen_ && n < max) {
+    out[n++] = SessionEvent::Make(t, EventType::kPerturbationEnd, InteractionEndText(f.LastEnd()));
   }
-  interaction_was_active_ = active;
+  ends_seen_ = f.EndedCount();
   return n;
 }
 

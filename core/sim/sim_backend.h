@@ -35,7 +35,7 @@ class SimBackend final : public Backend {
   std::unique_ptr<ExoSimulation> sim_;
   JointTargets hold_;
   bool holding_ = false;
-  bool interaction_was_active_ = false;
+  uint32_t ends_seen_ = 0;  ///< InteractionForceModel::EndedCount() at the last TakeEvents
   std::size_t pending_fired_ = 0;
   mutable std::mutex qpos_mutex_;
   std::vector<double> qpos_;

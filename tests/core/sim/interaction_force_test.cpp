@@ -3,11 +3,14 @@
 #include <QtTest>
 
 #include <cmath>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "core/sim/exo_simulation.h"
 #include "core/sim/interaction_force.h"
 #include "core/sim/mujoco_handles.h"
+#include "core/sim/sim_backend.h"
 #include "tests/core/sim/sim_test_support.h"
 
 using namespace exo;
@@ -248,6 +251,8 @@ class InteractionForceTest : public QObject {
       QCOMPARE(f.Magnitude(), 0.0);
       QCOMPARE(f.Leg(), ForceLeg::kNone);
       QVERIFY(f.LocalForce().isZero());
+      QCOMPARE(f.EndedCount(), 1u);
+      QCOMPARE(f.LastEnd(), side > 0 || force == 0.0 ? InteractionEnd::kAimReached : InteractionEnd::kBelowFMin);
     }
   }
 
@@ -267,12 +272,17 @@ class InteractionForceTest : public QObject {
     }
     f.Update(pose.d.get(), 0.5);  // 3.0 s
     QVERIFY(!f.Active());
+    QCOMPARE(f.LastEnd(), InteractionEnd::kTimeout);
     // a new interaction starts with a fresh clock
     f.Start(pose.d.get(), ForceLeg::kRightThigh, 100);
     f.Update(pose.d.get(), 2.9);
     QVERIFY(f.Active());
     f.Stop();
     QVERIFY(!f.Active());
+    QCOMPARE(f.LastEnd(), InteractionEnd::kStopped);
+    QCOMPARE(f.EndedCount(), 2u);
+    f.Stop();  // nothing active: nothing ends
+    QCOMPARE(f.EndedCount(), 2u);
     QCOMPARE(f.Start(pose.d.get(), ForceLeg::kNone, 100), 0.0);
     QVERIFY(!f.Active());
   }
@@ -366,6 +376,29 @@ class InteractionForceTest : public QObject {
     sim.Step(test::ZeroTargets());
     sim.FillState(&s);
     QVERIFY(!s.perturbed);
+  }
+
+  // the session log gets both ends of an interaction that starts and ends within one tick
+  void oneTickInteractionLogsItsStartAndEnd() {
+    auto owned = std::make_unique<ExoSimulation>(SimConfig{}, test::StandingGait());
+    owned->SetProtocol(Protocol::FromJson(R"({"name": "touch", "events": [{"trigger": {"type": "time",
+        "at_s": 0.2}, "segment": "left_thigh", "kind": "interaction", "magnitude_n": 8,
+        "direction": [1, 0, 0]}]})"), 1);
+    SimBackend backend(std::move(owned), 0);
+    std::vector<SessionEvent> events;
+    SessionEvent buf[8];
+    RobotState s;
+    for (int k = 0; k < 20; ++k) {
+      backend.Read(&s);
+      backend.Apply(test::ZeroTargets());
+      const std::size_t n = backend.TakeEvents(buf, 8);
+      events.insert(events.end(), buf, buf + n);
+    }
+    QCOMPARE(events.size(), std::size_t{2});
+    QCOMPARE(events[0].type, EventType::kPerturbationStart);
+    QCOMPARE(events[1].type, EventType::kPerturbationEnd);
+    QCOMPARE(events[1].time_s, events[0].time_s);
+    QCOMPARE(QString(events[1].message.data()), QString("interaction force below f_min"));
   }
 };
 

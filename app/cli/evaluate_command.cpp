@@ -1,6 +1,11 @@
 // exobalance-cli evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S]
-//   [--seed N] [--friction F] [--wearer W] [--compliance-at S] [--compliance-phases N] [--assist A]
-//   [--json]
+//   [--seed N] [--friction F] [--wearer W] [--protocol FILE] [--compliance-at S]
+//   [--compliance-phases N] [--assist A] [--json]
+// --protocol FILE: every episode runs under this perturbation protocol (protocol draws seeded by
+// --seed and the episode number), and the JSON gains "protocol": the per-episode peak strap
+// force's median, 90th percentile and maximum, and how many episodes went above the 180 N
+// safety threshold. Eight hand-picked runs of a protocol hardly separate two controllers: the
+// walk is chaotic, and a small change flips a run between falling and not.
 // --assist A: the training assist at strength A (SimConfig::assist), to see how far a policy is
 // from walking alone; never part of a figure (default 0).
 // Deterministic controller, episodes from seeded random initial phases on flat ground, plus the
@@ -11,6 +16,7 @@
 // 10 N, and over all trials with the others counted as 3 s ("mean_time_censored_3s_s"), which
 // compares policies that succeed in different numbers of trials.
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -18,6 +24,7 @@
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "app/cli/json_output.h"
+#include "core/control/recognizer_input.h"
 #include "core/sim/exo_simulation.h"
 
 namespace exo::cli {
@@ -75,8 +82,8 @@ nlohmann::json TimeJson(double t) { return t >= 0 ? nlohmann::json(t) : nlohmann
 }  // namespace
 
 int Evaluate(const std::vector<std::string>& argv) {
-  const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer", "compliance-at",
-                   "compliance-phases", "assist"},
+  const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer", "protocol",
+                   "compliance-at", "compliance-phases", "assist"},
                   {"json"});
   const int episodes = static_cast<int>(args.Integer("episodes", 20, 1, 10000));
   const uint64_t seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
@@ -91,15 +98,24 @@ int Evaluate(const std::vector<std::string>& argv) {
   o.sim.friction = args.Number("friction", SimConfig{}.friction, 0.05, 3.0);
   o.sim.assist.strength = args.Number("assist", 0.0, 0.0, 1.0);
   o.keep_samples = true;
+  if (auto file = args.Optional("protocol")) {
+    try {
+      o.protocol = Protocol::Load(*file);
+    } catch (const std::exception& e) {
+      throw UsageError(e.what());
+    }
+  }
   auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
 
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> phase(0, 1);
   Pooled p;
   nlohmann::json per_episode = nlohmann::json::array();
+  std::vector<double> peaks;
   try {
     for (int e = 0; e < episodes; ++e) {
       o.session.start_phase = std::min(phase(rng), 0.999999);
+      o.seed = seed + static_cast<uint64_t>(e);
       const app::SimulatedSessionResult r = app::RunSimulatedSession(o, gait);
       const SessionMetrics& m = r.metrics;
       const double n = static_cast<double>(m.samples);
@@ -120,7 +136,9 @@ int Evaluate(const std::vector<std::string>& argv) {
       }
       per_episode.push_back({{"start_phase", o.session.start_phase}, {"fell", r.fell},
                              {"outcome", SessionOutcomeName(r.outcome)},
-                             {"seconds", r.seconds_simulated}, {"distance_m", m.distance_m}});
+                             {"seconds", r.seconds_simulated}, {"distance_m", m.distance_m},
+                             {"peak_force_n", m.peak_force_n}});
+      peaks.push_back(m.peak_force_n);
     }
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
@@ -151,6 +169,15 @@ int Evaluate(const std::vector<std::string>& argv) {
                                                      : nlohmann::json()},
       {"upright_samples", static_cast<int64_t>(p.samples_upright)}};
   j["per_episode"] = per_episode;
+  if (o.protocol) {
+    std::sort(peaks.begin(), peaks.end());
+    const auto at = [&](double q) { return peaks[static_cast<std::size_t>(q * (peaks.size() - 1) + 0.5)]; };
+    j["protocol"] = {{"name", o.protocol->name},
+                     {"file", *args.Optional("protocol")},
+                     {"peak_force_n", {{"median", at(0.5)}, {"p90", at(0.9)}, {"max", peaks.back()}}},
+                     {"episodes_above_safety_threshold",
+                      std::count_if(peaks.begin(), peaks.end(), [](double f) { return f > kForceSafetyThresholdN; })}};
+  }
 
   // §5.3 compliance check: 40 N at 2 s (--compliance-at) on the right thigh, from phase 0; an
   // earlier instant compares policies that do not stay up for 2 s

@@ -256,12 +256,14 @@ TickStatus ExoSimulation::Step(const JointTargets& targets) {
     ComputeTorques(targets);
     ApplyExternalForces();
     mj_step(m, d);
+    // the strap is a spring: its force follows the segment at the physics rate, not the
+    // control rate (a 20 ms hold let a swinging thigh run 14 mm past it per tick)
+    interaction_.Update(d, m->opt.timestep);
   }
   time_ = static_cast<double>(++ticks_) * config_.control_dt;
   for (ActivePush& p : pushes_) {
     if (p.active && p.until_s >= 0 && time_ >= p.until_s) p.active = false;
   }
-  interaction_.Update(d, config_.control_dt);
   reference_ = gait_->At(Cycles());
   // forces of the last substep are what acted on the state just computed
   balance_.Update(m, d, applied_force_);

@@ -11,7 +11,9 @@
 
 #include "tests/app/cli_process.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace {
 
@@ -56,6 +58,9 @@ class CliTest : public QObject {
                                       << QStringList{"magnitude_n", "event 0", bad_protocol};
     QTest::newRow("protocol not JSON") << QStringList{"simulate", "--protocol", broken_json}
                                        << QStringList{broken_json, "JSON"};
+    QTest::newRow("evaluate: invalid protocol")
+        << QStringList{"evaluate", "--controller", "position", "--protocol", bad_protocol}
+        << QStringList{"magnitude_n", bad_protocol};
     QTest::newRow("seconds 0") << QStringList{"simulate", "--seconds", "0"} << QStringList{"--seconds", "0"};
     QTest::newRow("seconds too long") << QStringList{"simulate", "--seconds", "1e9"} << QStringList{"--seconds"};
     QTest::newRow("seconds not a number") << QStringList{"simulate", "--seconds", "abc"} << QStringList{"--seconds", "abc"};
@@ -151,6 +156,32 @@ class CliTest : public QObject {
     // the strap (§5.2) is a 4000 N/m spring towards its aim point on the thigh's arc: it starts
     // at 60 N and grows while position control carries the leg on, at most k x 2r = 1920 N
     QVERIFY2(peak > 20 && peak < 4000 * 2 * 0.24, qPrintable(QString::number(peak)));
+  }
+
+  // evaluate under a protocol: every episode is perturbed, and the peaks are summarised
+  void evaluateUnderAProtocolSummarisesThePeakForces() {
+    const QString protocol = QString(EXO_RESOURCE_DIR) + "/protocols/experiment1.json";
+    const Result r = Cli({"evaluate", "--controller", "position", "--episodes", "3", "--seconds", "1.5",
+                          "--seed", "3", "--protocol", protocol, "--compliance-phases", "1", "--json"});
+    QVERIFY2(r.code == 0, qPrintable(Describe(r)));
+    const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    const QJsonObject p = j["protocol"].toObject();
+    QCOMPARE(p["name"].toString(), QStringLiteral("Experiment 1"));
+    std::vector<double> peaks;
+    for (const QJsonValue& e : j["per_episode"].toArray()) peaks.push_back(e.toObject()["peak_force_n"].toDouble());
+    QCOMPARE(peaks.size(), std::size_t{3});
+    std::sort(peaks.begin(), peaks.end());
+    const QJsonObject f = p["peak_force_n"].toObject();
+    QCOMPARE(f["max"].toDouble(), peaks[2]);
+    QCOMPARE(f["median"].toDouble(), peaks[1]);
+    QVERIFY2(peaks[2] > 20, "no episode felt the 60 N of Experiment 1");
+    QCOMPARE(p["episodes_above_safety_threshold"].toInt(),
+             static_cast<int>(std::count_if(peaks.begin(), peaks.end(), [](double x) { return x > 180; })));
+    // without --protocol there is no protocol section
+    const Result plain = Cli({"evaluate", "--controller", "position", "--episodes", "1", "--seconds", "0.5",
+                              "--compliance-phases", "1", "--json"});
+    QVERIFY2(plain.code == 0, qPrintable(Describe(plain)));
+    QVERIFY(!QJsonDocument::fromJson(plain.out.toUtf8()).object().contains("protocol"));
   }
 
   // evaluate's JSON contract (issue 3 §5), and the compliance check at the instant asked for

@@ -257,7 +257,7 @@ TickStatus ExoSimulation::Step(const JointTargets& targets) {
     ApplyExternalForces();
     mj_step(m, d);
     // the strap is a spring: its force follows the segment at the physics rate, not the
-    // control rate (a 20 ms hold let a swinging thigh run 14 mm past it per tick)
+    // control rate (held for 20 ms, it lagged a swinging thigh by up to 14 mm, 56 N)
     interaction_.Update(d, m->opt.timestep);
   }
   time_ = static_cast<double>(++ticks_) * config_.control_dt;

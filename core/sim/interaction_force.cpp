@@ -82,8 +82,8 @@ void InteractionForceModel::Update(const mjData* d, double dt) {
   const double magnitude = local_force_.norm();
   if (magnitude > FMax()) local_force_ *= FMax() / magnitude;
   elapsed_ += dt;
-  // reached: the segment got to the aim, or passed it between two steps (sampled at 50 Hz, a
-  // swing of 3 rad/s moves the thigh centre 14 mm per step, more than f_min / k = 2.5 mm)
+  // reached: the segment got to the aim, or passed it between two updates (a swing of 3 rad/s
+  // moves the thigh centre 3.6 mm per 5 ms physics step, more than f_min / k = 2.5 mm)
   if (push_sign_ * (aim_.x() - p.x()) <= 0) {
     End(InteractionEnd::kAimReached);
   } else if (magnitude < config_.f_min) {

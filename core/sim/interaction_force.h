@@ -60,8 +60,9 @@ class InteractionForceModel {
   /// Starts an interaction on `leg` with the random initial force F_r (N, signed along the
   /// local x axis: + pushes the segment centre forward). Returns the clipped F_x.
   double Start(const mjData* d, ForceLeg leg, double f_r);
-  /// Per control step: recomputes F from the current segment position, ends the interaction
-  /// when |F| < f_min or on timeout. `dt` in s.
+  /// Per physics step (ExoSimulation): recomputes F from the current segment position and ends
+  /// the interaction when the segment reaches or passes the aim, when |F| < f_min, or on
+  /// timeout. `dt` in s.
   void Update(const mjData* d, double dt);
   /// Ends the interaction now (episode reset, operator release).
   void Stop() { End(InteractionEnd::kStopped); }

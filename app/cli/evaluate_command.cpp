@@ -1,6 +1,8 @@
 // exobalance-cli evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S]
 //   [--seed N] [--friction F] [--wearer W] [--protocol FILE] [--compliance-at S]
-//   [--compliance-phases N] [--assist A] [--json]
+//   [--compliance-phases N] [--assist A] [--yield-on-overload] [--json]
+// --yield-on-overload: the optimal controller commands the loaded joint to the wearer's aim on a
+// predicted overload (OptimalGaitOptions::yield_on_overload; not the paper's method).
 // --protocol FILE: every episode runs under this perturbation protocol (protocol draws seeded by
 // --seed and the episode number), and the JSON gains "protocol": the per-episode peak strap
 // force's median, 90th percentile and maximum, and how many episodes went above the 180 N
@@ -84,7 +86,7 @@ nlohmann::json TimeJson(double t) { return t >= 0 ? nlohmann::json(t) : nlohmann
 int Evaluate(const std::vector<std::string>& argv) {
   const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer", "protocol",
                    "compliance-at", "compliance-phases", "assist"},
-                  {"json"});
+                  {"json", "yield-on-overload"});
   const int episodes = static_cast<int>(args.Integer("episodes", 20, 1, 10000));
   const uint64_t seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
   // the compliance check's options are read before any episode runs: a bad value costs nothing
@@ -98,6 +100,7 @@ int Evaluate(const std::vector<std::string>& argv) {
   o.sim.friction = args.Number("friction", SimConfig{}.friction, 0.05, 3.0);
   o.sim.assist.strength = args.Number("assist", 0.0, 0.0, 1.0);
   o.keep_samples = true;
+  o.yield_on_overload = args.Flag("yield-on-overload");
   if (auto file = args.Optional("protocol")) {
     try {
       o.protocol = Protocol::Load(*file);

@@ -15,8 +15,8 @@ namespace {
 const char* kUsage =
     "usage: exobalance-cli <command> [options]\n"
     "  simulate --controller position|admittance|bdmg|optimal [--protocol FILE] [--seconds S] [--seed N]\n"
-    "           [--friction F] [--frames DIR] [--json] [--model FILE] [--bws SHARE]\n"
-    "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--protocol FILE] [--compliance-at S] [--compliance-phases N] [--assist A] [--json]\n"
+    "           [--friction F] [--frames DIR] [--json] [--model FILE] [--bws SHARE] [--yield-on-overload]\n"
+    "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--protocol FILE] [--compliance-at S] [--compliance-phases N] [--assist A] [--yield-on-overload] [--json]\n"
     "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL] [--balance-shaping SIGMA] [--friction-low F]\n"
     "  plot-training --out PNG STAGE_CSV...   (reward curves of the curriculum stages, Figure 2)\n"
     "  reference-dynamics [--hold arms,trunk,leg-frontal,root-rotation] [--samples N] [--contact-height M] [--mjcf FILE] [--clip FILE] [--json]   (the reference's own ZMP, no physics)\n"

@@ -1,6 +1,7 @@
 // exobalance-cli simulate --controller NAME [--protocol FILE] [--seconds S] [--seed N]
 //   [--friction F] [--frames DIR] [--json] [--model FILE] [--phase P] [--bws SHARE]
-//   [--wearer auto|reference|bdmg] [--cycles N]
+//   [--wearer auto|reference|bdmg] [--cycles N] [--yield-on-overload]
+// --yield-on-overload: see evaluate_command.cpp.
 
 #include <iostream>
 
@@ -14,9 +15,10 @@ namespace exo::cli {
 int Simulate(const std::vector<std::string>& argv) {
   const Args args(argv, {"controller", "protocol", "seconds", "seed", "friction", "frames", "model",
                          "phase", "bws", "wearer", "cycles", "frame-every"},
-                  {"json"});
+                  {"json", "yield-on-overload"});
   app::SimulatedSessionOptions o;
   o.controller = args.String("controller", "position");
+  o.yield_on_overload = args.Flag("yield-on-overload");
   o.model_path = args.Optional("model");
   o.wearer = WearerOption(args);
   if (auto p = args.Optional("protocol")) {

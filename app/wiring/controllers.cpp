@@ -42,7 +42,7 @@ namespace {
 
 // the optimal gait controller's networks: models/recognizer/{balance,compliance}.model and
 // models/corrector/corrector.model (exobalance-cli recognizer train / corrector train)
-std::unique_ptr<Controller> MakeOptimalController(std::shared_ptr<BdmgPolicy> policy) {
+std::unique_ptr<Controller> MakeOptimalController(std::shared_ptr<BdmgPolicy> policy, bool yield_on_overload) {
   const std::string dir(EXO_MODELS_DIR);
   const auto load = [](const std::string& path, SupervisedModel::Kind kind, const char* how) {
     if (!std::filesystem::exists(path)) {
@@ -58,6 +58,7 @@ std::unique_ptr<Controller> MakeOptimalController(std::shared_ptr<BdmgPolicy> po
                         "exobalance-cli corrector train");
   auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
   OptimalGaitOptions options;
+  options.yield_on_overload = yield_on_overload;
   if (auto note = UninformativeNote(balance->metadata(), "balance")) {
     options.balance_threshold = 0;
     options.note = *note;
@@ -69,7 +70,7 @@ std::unique_ptr<Controller> MakeOptimalController(std::shared_ptr<BdmgPolicy> po
 }  // namespace
 
 ControllerSet MakeControllers(const std::string& name, const std::optional<std::string>& model_path,
-                              WearerChoice wearer) {
+                              WearerChoice wearer, bool yield_on_overload) {
   bool known = false;
   std::string list;
   for (const auto& n : ControllerNames()) {
@@ -102,7 +103,7 @@ ControllerSet MakeControllers(const std::string& name, const std::optional<std::
   } else if (name == "bdmg") {
     set.controller = std::make_unique<BdmgController>(set.policy);
   } else if (name == "optimal") {
-    set.controller = MakeOptimalController(set.policy);
+    set.controller = MakeOptimalController(set.policy, yield_on_overload);
   }
   return set;
 }

@@ -44,8 +44,9 @@ std::optional<std::string> UninformativeNote(const std::string& metadata, const 
 
 /// Builds `name` ("position", "bdmg", ...). `model_path` overrides the BDMG model. Throws
 /// std::invalid_argument for an unknown name (listing the known ones) and std::runtime_error
-/// when a needed model file is missing or invalid.
+/// when a needed model file is missing or invalid. `yield_on_overload`: OptimalGaitOptions's,
+/// for "optimal" only.
 ControllerSet MakeControllers(const std::string& name, const std::optional<std::string>& model_path,
-                              WearerChoice wearer = WearerChoice::kAuto);
+                              WearerChoice wearer = WearerChoice::kAuto, bool yield_on_overload = false);
 
 }  // namespace exo::app

@@ -30,6 +30,7 @@ struct SimulatedSessionOptions {
   std::vector<SampleSink*> sinks;       ///< e.g. the database recorder
   MetricsOptions metrics;
   bool keep_samples = false;            ///< return every sample (evaluation, reports)
+  bool yield_on_overload = false;       ///< OptimalGaitOptions::yield_on_overload ("optimal")
 };
 
 /// Result of one session.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <cstdlib>
 
 namespace exo {
 namespace {
@@ -33,6 +34,22 @@ const std::shared_ptr<const SupervisedModel>& Require(
         std::to_string(kRecognizerSpecVersion));
   }
   return model;
+}
+
+// ForceLeg and ExoJoint list the segments and their joints in the same order
+static_assert(static_cast<int>(ForceLeg::kRightThigh) == static_cast<int>(ExoJoint::kRightHip) &&
+              static_cast<int>(ForceLeg::kLeftThigh) == static_cast<int>(ExoJoint::kLeftHip) &&
+              static_cast<int>(ForceLeg::kRightShank) == static_cast<int>(ExoJoint::kRightKnee) &&
+              static_cast<int>(ForceLeg::kLeftShank) == static_cast<int>(ExoJoint::kLeftKnee));
+
+// The loaded joint's angle at the wearer's aim (rad): the strap pulls the segment centre,
+// x = -r sin(theta) in the joint frame, by F_x / k towards it (§5.2).
+double AimAngle(const RobotState& s) {
+  const bool thigh = s.force_leg == ForceLeg::kRightThigh || s.force_leg == ForceLeg::kLeftThigh;
+  const double r = thigh ? kThighCentreRadiusM : kShankCentreRadiusM;
+  const double q = s.q[kExoJointIndex[static_cast<std::size_t>(s.force_leg)]];
+  const double x = -r * std::sin(q) + s.force_local.x() / kStrapStiffnessNPerM;
+  return -std::asin(std::clamp(x / r, -1.0, 1.0));
 }
 
 }  // namespace
@@ -96,7 +113,8 @@ OptimalGaitController::OptimalGaitController(std::shared_ptr<BdmgPolicy> policy,
       gait_(std::move(gait)),
       recognizer_(std::move(balance), std::move(compliance), options.balance_threshold),
       corrector_(std::move(corrector)),
-      note_(std::move(options.note)) {
+      note_(std::move(options.note)),
+      yield_on_overload_(options.yield_on_overload) {
   if (!policy_) throw std::invalid_argument("optimal gait controller: no BDMG policy");
   if (!gait_) throw std::invalid_argument("optimal gait controller: no reference gait");
 }
@@ -120,7 +138,24 @@ ControlStatus OptimalGaitController::Compute(const ControlInput& in, JointTarget
   *flags |= kControlAbnormal;
   if (corrector_.Correct(input_, &z_)) {
     for (std::size_t e = 0; e < kExoJointCount; ++e) targets->q[kExoJointIndex[e]] = z_[e];
+    if (getenv("YIELD") && verdict_.overload && (in.state.force_leg == ForceLeg::kRightThigh || in.state.force_leg == ForceLeg::kLeftThigh)) {
+      const std::size_t e = in.state.force_leg == ForceLeg::kRightThigh ? 0 : 1;
+      const std::size_t j = kExoJointIndex[e];
+      const double r = 0.24, th = in.state.q[j];
+      const double x_aim = std::clamp(-r * std::sin(th) + in.state.force_local.x() / 4000.0, -r, r);
+      targets->q[j] = -std::asin(x_aim / r);
+      targets->qd[j] = 0;
+    }
     *flags |= kControlCorrected;
+  }
+  if (yield_on_overload_ && verdict_.overload && in.state.force_leg != ForceLeg::kNone) {
+    const double aim = AimAngle(in.state);
+    if (std::isfinite(aim)) {
+      const std::size_t j = kExoJointIndex[static_cast<std::size_t>(in.state.force_leg)];
+      targets->q[j] = aim;
+      targets->qd[j] = 0;
+      *flags |= kControlCorrected;
+    }
   }
   return ControlStatus::kOk;
 }

@@ -76,6 +76,12 @@ class AbnormalCommandCorrector {
 struct OptimalGaitOptions {
   double balance_threshold = 0.5;  ///< flag when P(balanced) is below this; 0 = balance check off
   std::string note;                ///< Controller::Note(), e.g. why the balance check is off
+  /// Not the paper's method (off by default): on a predicted overload, the loaded segment's
+  /// joint is commanded to the wearer's aim, estimated from the measured strap force as the
+  /// segment centre plus F/k, with zero target velocity. §4.1's Ω lets a correction move only
+  /// between the BDMG's command and the reference, which in Experiments 1–2 both lead away
+  /// from the aim (models/corrector/MODEL_CARD.md).
+  bool yield_on_overload = false;
 };
 
 /// BDMG + recognizer + corrector as a Controller ("optimal"). Construct off the control thread
@@ -109,6 +115,7 @@ class OptimalGaitController final : public Controller {
   RecognizerVerdict verdict_;
   std::array<double, kExoJointCount> z_{};
   std::string note_;
+  bool yield_on_overload_ = false;
 };
 
 /// Loads a model file with the expectations of `kind` under spec kRecognizerSpecVersion.

@@ -74,6 +74,8 @@ inline constexpr int kComplianceCommandOffset = kComplianceStateSize;
 /// Strap centre radii of §5.2 / DESIGN.md "Interaction force", m.
 inline constexpr double kThighCentreRadiusM = 0.24;
 inline constexpr double kShankCentreRadiusM = 0.19;
+/// Strap stiffness k of §5.2 / DESIGN.md "Interaction force", N/m.
+inline constexpr double kStrapStiffnessNPerM = 4000;
 /// Wearer limits of §2.2 and the safety threshold of §6 (DESIGN.md), N.
 inline constexpr double kFMaxHipN = 300;
 inline constexpr double kFMaxKneeN = 65;

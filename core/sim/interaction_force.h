@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
+#include "core/control/recognizer_input.h"
 #include "core/metrics/sample.h"
 
 namespace exo {
@@ -29,7 +30,7 @@ constexpr const char* InteractionEndText(InteractionEnd why) {
 
 /// Parameters of the strap model. Defaults are the paper's (§2.2, §5.2).
 struct InteractionForceConfig {
-  double stiffness = 4000;     ///< strap stiffness k, N/m
+  double stiffness = kStrapStiffnessNPerM;  ///< strap stiffness k, N/m
   double f_max_hip = 300;      ///< f_max of the thigh (hip joint), N
   double f_max_knee = 65;      ///< f_max of the shank (knee joint), N
   double f_min = 10;           ///< f_min: below it the wearer is satisfied, N

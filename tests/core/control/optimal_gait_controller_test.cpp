@@ -223,6 +223,53 @@ class OptimalGaitControllerTest : public QObject {
     QVERIFY(std::abs(c.LastVerdict().force_next_n - predicted_n) < 1e-3);
   }
 
+  // the yield option (not the paper's): on an overload the loaded joint goes to the wearer's
+  // aim, the segment centre moved by F_x / k along its arc, with zero target velocity
+  void yieldOnOverloadCommandsTheAim_data() {
+    QTest::addColumn<int>("leg");
+    QTest::addColumn<double>("radius");
+    QTest::addColumn<float>("predicted_n");
+    QTest::addColumn<bool>("yield");
+    QTest::addColumn<bool>("moved");
+    QTest::addColumn<double>("force_x");  // N, local x: < 0 backwards along the arc
+    QTest::newRow("thigh overload") << int(ForceLeg::kRightThigh) << 0.24 << 250.f << true << true << -120.0;
+    QTest::newRow("shank overload") << int(ForceLeg::kLeftShank) << 0.19 << 70.f << true << true << 40.0;
+    QTest::newRow("thigh, no overload") << int(ForceLeg::kRightThigh) << 0.24 << 100.f << true << false << -120.0;
+    QTest::newRow("option off") << int(ForceLeg::kLeftShank) << 0.19 << 70.f << false << false << 40.0;
+  }
+  void yieldOnOverloadCommandsTheAim() {
+    QFETCH(int, leg);
+    QFETCH(double, radius);
+    QFETCH(float, predicted_n);
+    QFETCH(bool, yield);
+    QFETCH(bool, moved);
+    QFETCH(double, force_x);
+    OptimalGaitOptions options;
+    options.yield_on_overload = yield;
+    auto policy = Policy();
+    OptimalGaitController c(policy, Gait(), Balance(true), Compliance(predicted_n), Corrector({0, 0, 0, 0}),
+                            options);
+    Tick tick;
+    tick.state.force_leg = static_cast<ForceLeg>(leg);
+    tick.state.force_local = Eigen::Vector3d(force_x, 0, 30);
+    const std::size_t j = kExoJointIndex[static_cast<std::size_t>(leg)];
+    const double q = tick.state.q[j];
+    const double aim = -std::asin((-radius * std::sin(q) + force_x / 4000) / radius);
+    const JointTargets bdmg = BdmgTargets(policy, tick);
+    JointTargets t;
+    uint32_t flags = 0;
+    c.Compute(tick.Input(), &t, &flags);
+    if (moved) {
+      QVERIFY2(std::abs(t.q[j] - aim) < 1e-9, qPrintable(QString::number(t.q[j])));
+      QVERIFY((aim - q) * force_x < 0);  // x = -r sin(q): a smaller x is a larger angle
+      QCOMPARE(t.qd[j], 0.0);
+      QVERIFY(flags & kControlCorrected);
+    } else {
+      QCOMPARE(t.q[j], bdmg.q[j]);  // the corrector's delta is 0: X stands
+      QCOMPARE(t.qd[j], bdmg.qd[j]);
+    }
+  }
+
   void nonFiniteCorrectionLeavesTheBdmgCommand() {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     OptimalGaitController c(Policy(), Gait(), Balance(false), Compliance(0),

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <cstdlib>
 
 namespace exo {
 namespace {
@@ -138,14 +137,6 @@ ControlStatus OptimalGaitController::Compute(const ControlInput& in, JointTarget
   *flags |= kControlAbnormal;
   if (corrector_.Correct(input_, &z_)) {
     for (std::size_t e = 0; e < kExoJointCount; ++e) targets->q[kExoJointIndex[e]] = z_[e];
-    if (getenv("YIELD") && verdict_.overload && (in.state.force_leg == ForceLeg::kRightThigh || in.state.force_leg == ForceLeg::kLeftThigh)) {
-      const std::size_t e = in.state.force_leg == ForceLeg::kRightThigh ? 0 : 1;
-      const std::size_t j = kExoJointIndex[e];
-      const double r = 0.24, th = in.state.q[j];
-      const double x_aim = std::clamp(-r * std::sin(th) + in.state.force_local.x() / 4000.0, -r, r);
-      targets->q[j] = -std::asin(x_aim / r);
-      targets->qd[j] = 0;
-    }
     *flags |= kControlCorrected;
   }
   if (yield_on_overload_ && verdict_.overload && in.state.force_leg != ForceLeg::kNone) {

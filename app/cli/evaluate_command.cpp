@@ -101,9 +101,10 @@ int Evaluate(const std::vector<std::string>& argv) {
   o.sim.assist.strength = args.Number("assist", 0.0, 0.0, 1.0);
   o.keep_samples = true;
   o.yield_on_overload = args.Flag("yield-on-overload");
-  if (auto file = args.Optional("protocol")) {
+  const std::optional<std::string> protocol_file = args.Optional("protocol");
+  if (protocol_file) {
     try {
-      o.protocol = Protocol::Load(*file);
+      o.protocol = Protocol::Load(*protocol_file);
     } catch (const std::exception& e) {
       throw UsageError(e.what());
     }
@@ -176,7 +177,7 @@ int Evaluate(const std::vector<std::string>& argv) {
     std::sort(peaks.begin(), peaks.end());
     const auto at = [&](double q) { return peaks[static_cast<std::size_t>(q * (peaks.size() - 1) + 0.5)]; };
     j["protocol"] = {{"name", o.protocol->name},
-                     {"file", *args.Optional("protocol")},
+                     {"file", *protocol_file},
                      {"peak_force_n", {{"median", at(0.5)}, {"p90", at(0.9)}, {"max", peaks.back()}}},
                      {"episodes_above_safety_threshold",
                       std::count_if(peaks.begin(), peaks.end(), [](double f) { return f > kForceSafetyThresholdN; })}};

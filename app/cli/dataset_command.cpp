@@ -18,6 +18,7 @@
 #include "app/cli/recognizer_commands.h"
 #include "app/cli/recognizer_support.h"
 #include "app/wiring/controllers.h"
+#include "core/control/bdmg_controller.h"
 #include "core/learn/process_collector.h"
 #include "core/learn/seed.h"
 
@@ -123,9 +124,7 @@ int Collect(const Args& args) {
     const PolicyChoice policy = source == 0 ? EvaluationPolicy(runs, args.Optional("eval-policy"))
                                             : StagePolicy(runs, source);
     // the trainer replaces its exports atomically (rename): one read sees one version
-    const PolicyModel model =
-        PolicyModel::Load(policy.path, {kObservationSpecVersion, static_cast<int>(kObservationSize),
-                                        static_cast<int>(kActionSize)});
+    const PolicyModel model = LoadBdmgModel(policy.path);
     ExoEnvironmentConfig env_config;
     env_config.stage = Stage(source == 0 ? 4 : source);  // evaluation: the final stage's world
     ExoEnvironment env(env_config, gait);

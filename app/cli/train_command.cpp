@@ -34,6 +34,7 @@
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "app/wiring/training_plot.h"
+#include "core/control/bdmg_controller.h"
 #include "core/learn/trpo_trainer.h"
 #include "core/sim/exo_environment.h"
 
@@ -133,7 +134,7 @@ int Train(const std::vector<std::string>& argv) {
                     << " observations (the new ones start with zero weights)\n";
         }
       } else {
-        trainer->InitializeFrom(PolicyModel::Load(*init, {kObservationSpecVersion, -1, -1}),
+        trainer->InitializeFrom(LoadBdmgModel(*init),
                                 TrpoTrainer::ValueInit::kReset);
       }
       std::cout << "stage " << stage_number << " starts from " << *init << "\n";

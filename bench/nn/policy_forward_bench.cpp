@@ -1,4 +1,4 @@
-// Policy single-sample forward latency: the deployment network of the BDMG — 114 observations,
+// Policy single-sample forward latency: the deployment network of the BDMG — 116 observations,
 // 512-512 tanh, 60 outputs — normalise + mean, as the control tick calls it.
 //
 // Figure to reach: <= 50 µs per call on one core of the target PC (the tick at 30-50 Hz has
@@ -23,16 +23,16 @@ PolicyModel DeploymentModel() {
   std::mt19937_64 rng(1);
   GaussianPolicy::Options options;  // 512-512 tanh (Table 1)
   options.output_gain = 1.0f;
-  GaussianPolicy policy(114, 60, options, rng);
-  RunningNormalizer normalizer(114);
-  normalizer.Update(Eigen::MatrixXf::Random(114, 100));
+  GaussianPolicy policy(116, 60, options, rng);
+  RunningNormalizer normalizer(116);
+  normalizer.Update(Eigen::MatrixXf::Random(116, 100));
   return PolicyModel(1, std::move(policy), std::move(normalizer));
 }
 
 void BM_PolicyModelAct(benchmark::State& state) {
   const PolicyModel model = DeploymentModel();
   PolicyModel::Workspace workspace = model.MakeWorkspace();
-  Eigen::VectorXf observation = Eigen::VectorXf::Random(114);
+  Eigen::VectorXf observation = Eigen::VectorXf::Random(116);
   for (auto _ : state) {
     const Eigen::VectorXf& action = model.Act(observation.data(), workspace);
     benchmark::DoNotOptimize(action.data());
@@ -44,7 +44,7 @@ BENCHMARK(BM_PolicyModelAct)->Unit(benchmark::kMicrosecond);
 void BM_MeanNetworkForwardOne(benchmark::State& state) {
   const PolicyModel model = DeploymentModel();
   Mlp::Workspace workspace = model.policy().MakeWorkspace();
-  Eigen::VectorXf observation = Eigen::VectorXf::Random(114);
+  Eigen::VectorXf observation = Eigen::VectorXf::Random(116);
   for (auto _ : state) {
     const Eigen::VectorXf& action = model.policy().Act(observation, workspace);
     benchmark::DoNotOptimize(action.data());

@@ -6,10 +6,13 @@
 
 namespace exo {
 
+PolicyModel LoadBdmgModel(const std::string& path) {
+  return PolicyModel::Load(path, {kObservationSpecVersion, static_cast<int>(kObservationSize),
+                                  static_cast<int>(kActionSize), kObservationPrefixSinceSpec});
+}
+
 BdmgPolicy::BdmgPolicy(const std::string& model_path)
-    : BdmgPolicy(std::make_shared<const PolicyModel>(PolicyModel::Load(
-          model_path, {kObservationSpecVersion, static_cast<int>(kObservationSize),
-                       static_cast<int>(kActionSize)}))) {}
+    : BdmgPolicy(std::make_shared<const PolicyModel>(LoadBdmgModel(model_path))) {}
 
 BdmgPolicy::BdmgPolicy(std::shared_ptr<const PolicyModel> model)
     : model_(std::move(model)), workspace_(model_->MakeWorkspace()) {}

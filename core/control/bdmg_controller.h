@@ -9,12 +9,17 @@
 
 namespace exo {
 
+/// Loads a BDMG model file for this code's observation and action spec; a file of an older
+/// spec that the current one only appends to is widened and acts as before (observation.h).
+/// Throws std::runtime_error naming the file and what does not fit. Allocates.
+PolicyModel LoadBdmgModel(const std::string& path);
+
 /// Evaluates a trained BDMG policy once per tick (deterministic: the Gaussian's mean) and
 /// keeps the resulting 30-joint targets, so that the wearer model and the controller share one
 /// forward pass. Construct off the control thread (allocates its workspace).
 class BdmgPolicy {
  public:
-  /// Loads a model file; throws std::runtime_error naming the file if it does not fit spec v1.
+  /// Loads a model file (LoadBdmgModel).
   explicit BdmgPolicy(const std::string& model_path);
   explicit BdmgPolicy(std::shared_ptr<const PolicyModel> model);
   /// Targets for this tick; evaluates the policy if `in.state.time_s` differs from the last

@@ -45,6 +45,8 @@ void BuildObservation(const RobotState& s, const GaitState& ref, double phase, f
   *o++ = static_cast<float>(std::cos(angle));
   *o++ = static_cast<float>(std::sin(yaw));
   *o++ = static_cast<float>(std::cos(yaw));
+  *o++ = static_cast<float>(s.force_local.x() / 100.0);
+  *o++ = static_cast<float>(s.force_local.z() / 100.0);
 }
 
 void ActionToTargets(const GaitState& ref, const float* action, JointTargets* targets) {

@@ -7,7 +7,7 @@
 // (orientation, phase); pelvis x, y are left out (walking is translation invariant), ZMP and
 // support centre are relative to the pelvis in the heading frame (yaw removed).
 //
-// Observation (114 floats in v3; v1 and v2 had the first 112):
+// Observation (116 floats in v4; v3 had the first 114, v1 and v2 the first 112):
 //   [0, 30)    q̂: reference joint angles at the current phase, rad        (S_c)
 //   [30, 60)   q: joint angles, rad
 //   [60, 90)   q̇ × 0.1: joint velocities, rad/s scaled
@@ -24,6 +24,8 @@
 //   [106, 110) force-bearing segment one-hot (right thigh, left thigh, right shank, left shank)
 //   [110, 112) sin, cos of 2π·phase
 //   [112, 114) sin, cos of the pelvis heading ψ (yaw about world z; the walk goes along +x) (v3)
+//   [114, 116) strap force F_x, F_z of the loaded segment in its joint's frame (x forward,
+//              z up; RobotState::force_local) / 100 N, 0 without an interaction          (v4)
 //
 // Action (60 floats, clipped to [-1, 1]): residuals around the reference (§2.1's target
 // positions and velocities of the 30 joints):
@@ -40,6 +42,13 @@
 // 2.7 rad after 18 s, 0.39 m/s forward). Because v3 only appends, `train --init` widens a v2
 // checkpoint (TrpoTrainer::InitializeFromCheckpoint): it acts as before and learns the new
 // inputs. v2 model files are refused by the spec check.
+// v4 appends the signed strap force. Decision (the paper's S_r has the scalar f_x only): with
+// |F| and the segment alone a policy cannot tell a push forward from a push back, so it cannot
+// learn which way to yield (session 8: the shipped v3 stage-4 policy ended the 40 N compliance
+// check no sooner than the stage-3 one, trial by trial, over 32 start phases; the times were
+// those of the gait carrying the thigh to the aim). F / k is the offset to the wearer's aim.
+// v3 model files still load: they are widened (PolicyModel::WithExtraObservations, zero
+// weights on the new inputs) and act exactly as before.
 
 #include <cstddef>
 #include <cstdint>
@@ -49,8 +58,10 @@
 
 namespace exo {
 
-inline constexpr uint32_t kObservationSpecVersion = 3;
-inline constexpr std::size_t kObservationSize = 114;
+inline constexpr uint32_t kObservationSpecVersion = 4;
+inline constexpr std::size_t kObservationSize = 116;
+/// Oldest spec whose observation is a prefix of this one (PolicyModel::Expectations).
+inline constexpr uint32_t kObservationPrefixSinceSpec = 3;
 inline constexpr std::size_t kActionSize = 60;
 inline constexpr double kActionPositionScale = 0.4;  ///< rad per unit action
 inline constexpr double kActionVelocityScale = 0.5;  ///< rad/s per unit action

@@ -29,6 +29,14 @@ PolicyModel::PolicyModel(uint32_t observation_spec_version, GaussianPolicy polic
   }
 }
 
+PolicyModel PolicyModel::WithExtraObservations(int extra, uint32_t observation_spec_version) const {
+  std::optional<ValueNetwork> value;
+  if (value_) value.emplace(value_->network().WithExtraInputs(extra));
+  return PolicyModel(observation_spec_version,
+                     GaussianPolicy(policy_.mean_network().WithExtraInputs(extra), policy_.log_std()),
+                     normalizer_.WithExtraFeatures(extra), std::move(value));
+}
+
 PolicyModel::Workspace PolicyModel::MakeWorkspace() const {
   return Workspace{Eigen::VectorXf::Zero(ObservationSize()), policy_.MakeWorkspace()};
 }
@@ -56,20 +64,23 @@ PolicyModel PolicyModel::Load(const std::string& path, const Expectations& expec
   const std::string payload = ReadEnvelopedFile(path, kMagic, kFormatVersion, kKind);
   BinaryReader in(payload, FileContext(kKind, path));
   const uint32_t spec = in.U32();
-  if (spec != expectations.observation_spec_version) {
+  const auto observation_size = static_cast<int>(in.U32());
+  const auto action_size = static_cast<int>(in.U32());
+  const bool widen = expectations.widen_from_spec > 0 && spec >= expectations.widen_from_spec &&
+                     spec < expectations.observation_spec_version &&
+                     observation_size < expectations.observation_size;
+  if (spec != expectations.observation_spec_version && !widen) {
     in.Fail("observation-spec mismatch (file " + std::to_string(spec) + ", code " +
             std::to_string(expectations.observation_spec_version) +
             "): the model was trained on a different observation layout");
   }
-  const auto observation_size = static_cast<int>(in.U32());
-  const auto action_size = static_cast<int>(in.U32());
   auto check = [&](const char* what, int found, int expected) {
     if (found != expected) {
       in.Fail(std::string("shape mismatch: ") + what + " is " + std::to_string(found) +
               ", expected " + std::to_string(expected));
     }
   };
-  if (expectations.observation_size >= 0) {
+  if (expectations.observation_size >= 0 && !widen) {
     check("observation size", observation_size, expectations.observation_size);
   }
   if (expectations.action_size >= 0) {
@@ -92,7 +103,12 @@ PolicyModel PolicyModel::Load(const std::string& path, const Expectations& expec
     value.emplace(std::move(net));
   }
   in.ExpectEnd();
-  return PolicyModel(spec, std::move(policy), std::move(normalizer), std::move(value));
+  PolicyModel model(spec, std::move(policy), std::move(normalizer), std::move(value));
+  if (widen) {
+    return model.WithExtraObservations(expectations.observation_size - observation_size,
+                                       expectations.observation_spec_version);
+  }
+  return model;
 }
 
 }  // namespace exo

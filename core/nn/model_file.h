@@ -33,6 +33,11 @@ class PolicyModel {
     uint32_t observation_spec_version = 0;
     int observation_size = -1;  ///< required observation size, or -1 for any
     int action_size = -1;       ///< required action size, or -1 for any
+    /// Oldest spec version whose observation is a prefix of the code's (specs that only
+    /// append, core/control/observation.h); 0: the file's spec must equal the code's. A file
+    /// of a spec in [widen_from_spec, observation_spec_version) with fewer observations is
+    /// widened on load (WithExtraObservations) and then acts exactly as before.
+    uint32_t widen_from_spec = 0;
   };
 
   /// Buffers for Act (one per calling thread; allocate outside the real-time tick).
@@ -53,6 +58,12 @@ class PolicyModel {
   const RunningNormalizer& normalizer() const { return normalizer_; }
   const std::optional<ValueNetwork>& value() const { return value_; }
 
+  /// This model for a newer, appended observation spec: `extra` inputs after the old ones,
+  /// with zero first-layer weights (policy and value network) and unit-variance normalizer
+  /// entries, so its actions and values do not depend on them until training changes the
+  /// weights. Allocates; any thread.
+  PolicyModel WithExtraObservations(int extra, uint32_t observation_spec_version) const;
+
   /// Workspace sized for this model (allocates).
   Workspace MakeWorkspace() const;
   /// Deterministic action (policy mean) for a raw observation of ObservationSize() floats:
@@ -65,7 +76,7 @@ class PolicyModel {
   /// Reads a model file. Throws std::runtime_error "policy model file '<path>': <what>" with
   /// what = not found, truncated (expected N bytes, got M), bad magic, wrong format version
   /// (found X, supported Y), checksum mismatch, observation-spec mismatch (file X, code Y) or
-  /// shape mismatch (...).
+  /// shape mismatch (...). A file of an older appended spec is widened (Expectations).
   static PolicyModel Load(const std::string& path, const Expectations& expectations);
 
  private:

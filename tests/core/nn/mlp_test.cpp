@@ -186,15 +186,15 @@ class MlpTest : public QObject {
   }
 
   void singleSampleForwardDoesNotAllocate() {
-    // the deployment size: 114 inputs, 512-512 tanh, 60 outputs
+    // the deployment size: 116 inputs, 512-512 tanh, 60 outputs
     std::mt19937_64 rng(1);
-    GaussianPolicy policy(114, 60, GaussianPolicy::Options{}, rng);
-    RunningNormalizer normalizer(114);
-    normalizer.Update(Eigen::MatrixXf::Random(114, 10));
+    GaussianPolicy policy(116, 60, GaussianPolicy::Options{}, rng);
+    RunningNormalizer normalizer(116);
+    normalizer.Update(Eigen::MatrixXf::Random(116, 10));
     const PolicyModel model(1, policy, normalizer);
     Mlp::Workspace ws = policy.MakeWorkspace();
     PolicyModel::Workspace model_ws = model.MakeWorkspace();
-    const Eigen::VectorXf obs = Eigen::VectorXf::Random(114);
+    const Eigen::VectorXf obs = Eigen::VectorXf::Random(116);
     Eigen::VectorXf action(60);
     std::mt19937_64 sample_rng(2);
 

@@ -112,6 +112,10 @@ class ModelFileTest : public QObject {
                                     << "trailing bytes";
     QTest::newRow("spec mismatch") << "spec"
                                    << "observation-spec mismatch (file 5, code 6)";
+    QTest::newRow("spec older than the appended range") << "spec_before_prefix"
+                                                        << "observation-spec mismatch (file 5, code 7)";
+    QTest::newRow("newer spec, no extra observations") << "spec_same_size"
+                                                       << "observation-spec mismatch (file 5, code 6)";
     QTest::newRow("observation size") << "obs_size"
                                       << "shape mismatch: observation size is 7, expected 8";
     QTest::newRow("action size") << "act_size"
@@ -143,6 +147,10 @@ class ModelFileTest : public QObject {
       bytes += "x";
     } else if (c == "spec") {
       expectations.observation_spec_version = 6;
+    } else if (c == "spec_before_prefix") {
+      expectations = {7, 9, 3, 6};
+    } else if (c == "spec_same_size") {
+      expectations = {6, 7, 3, 5};
     } else if (c == "obs_size") {
       expectations.observation_size = 8;
     } else if (c == "act_size") {
@@ -162,6 +170,38 @@ class ModelFileTest : public QObject {
       QVERIFY2(message.contains(expected), qPrintable(message));
       QVERIFY2(message.contains(QString::fromStdString(path)), qPrintable(message));
       QVERIFY2(message.startsWith("policy model file"), qPrintable(message));
+    }
+  }
+
+  void olderAppendedSpecIsWidenedAndActsAsBefore_data() { roundTripIsBitIdentical_data(); }
+  void olderAppendedSpecIsWidenedAndActsAsBefore() {
+    QFETCH(bool, with_value);
+    const PolicyModel model = MakeModel(with_value);
+    const std::string path = Path("old_spec.exopolicy");
+    model.Save(path);
+    const PolicyModel wide = PolicyModel::Load(path, {kSpec + 1, 9, 3, kSpec});
+    QCOMPARE(wide.observation_spec_version(), kSpec + 1);
+    QCOMPARE(wide.ObservationSize(), 9);
+    QCOMPARE(wide.normalizer().size(), 9);
+    QCOMPARE(wide.value().has_value(), with_value);
+    if (with_value) QCOMPARE(wide.value()->ObservationSize(), 9);
+    PolicyModel::Workspace a = model.MakeWorkspace();
+    PolicyModel::Workspace b = wide.MakeWorkspace();
+    std::mt19937_64 rng(2);
+    std::normal_distribution<float> normal(0.0f, 3.0f);
+    for (int trial = 0; trial < 20; ++trial) {
+      float obs[9];
+      for (float& o : obs) o = normal(rng);  // the two appended values are anything
+      const Eigen::VectorXf& x = model.Act(obs, a);
+      const Eigen::VectorXf& y = wide.Act(obs, b);
+      QVERIFY(x.isApprox(y, 1e-6f));
+      if (with_value) {
+        Eigen::VectorXf narrow_in(7), wide_in(9);
+        model.normalizer().Normalize(obs, narrow_in.data());
+        wide.normalizer().Normalize(obs, wide_in.data());
+        ValueNetwork narrow_value = *model.value(), wide_value = *wide.value();
+        QVERIFY(wide_value.Predict(wide_in).isApprox(narrow_value.Predict(narrow_in), 1e-6f));
+      }
     }
   }
 

@@ -58,7 +58,7 @@ class EnvironmentTest : public QObject {
  private slots:
   void sizes() {
     ExoEnvironment env(Config(), test::WalkingGait());
-    QCOMPARE(env.ObservationSize(), std::size_t{114});
+    QCOMPARE(env.ObservationSize(), std::size_t{116});
     QCOMPARE(env.ActionSize(), std::size_t{60});
   }
 
@@ -144,6 +144,8 @@ class EnvironmentTest : public QObject {
       const Eigen::Matrix3d& rot = sim.PelvisRotation();
       const double yaw = std::atan2(rot(1, 0), rot(0, 0));
       QVERIFY(std::abs(o[112] - std::sin(yaw)) < 1e-6 && std::abs(o[113] - std::cos(yaw)) < 1e-6);
+      QCOMPARE(o[114], 0.0f);  // no strap force (v4)
+      QCOMPARE(o[115], 0.0f);
     }
     // b takes both values: 0 once the walking model loses its balance, 1 in quiet stance
     bool zero_seen = o[104] == 0.0f;
@@ -182,6 +184,12 @@ class EnvironmentTest : public QObject {
     QCOMPARE(o[105], static_cast<float>(sim.Interaction().Magnitude() / 100.0));
     QVERIFY(o[105] > 0.2f);
     for (int k = 0; k < 4; ++k) QCOMPARE(o[106 + k], k == static_cast<int>(leg) ? 1.0f : 0.0f);
+    // v4: the signed force in the joint's frame, so that the policy can tell which way to yield
+    const Eigen::Vector3d& local = sim.Interaction().LocalForce();
+    QCOMPARE(o[114], static_cast<float>(local.x() / 100.0));
+    QCOMPARE(o[115], static_cast<float>(local.z() / 100.0));
+    QVERIFY2((o[114] > 0) == (f_r > 0), qPrintable(QString("F_x/100 %1 for F_r %2").arg(o[114]).arg(f_r)));
+    QVERIFY(std::abs(std::hypot(o[114], o[115]) - o[105]) < 1e-5);
   }
 
   void rewardsByHand() {

@@ -1,5 +1,6 @@
 #include "core/sim/exo_environment.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace exo {
@@ -75,12 +76,14 @@ void ExoEnvironment::Observe(float* observation) {
 
 StepResult ExoEnvironment::Step(const float* action, float* observation) {
   // stage 4 (§5.2): with 3 % probability per step an interaction force starts on a random
-  // segment, F_r uniform in ±f_max of that segment (then clipped to the arc's range)
+  // segment, F_r uniform in ±f_max of that segment or ±interaction_max_n if smaller (then
+  // clipped to the arc's range)
   if (config_.stage.force_init_probability > 0 && !sim_.Interaction().Active()) {
     std::uniform_real_distribution<double> unit(0, 1);
     if (unit(rng_) < config_.stage.force_init_probability) {
       const int leg = static_cast<int>(unit(rng_) * 4) % 4;
-      const double fmax = leg < 2 ? sim_.Interaction().Config().f_max_hip : sim_.Interaction().Config().f_max_knee;
+      double fmax = leg < 2 ? sim_.Interaction().Config().f_max_hip : sim_.Interaction().Config().f_max_knee;
+      if (config_.interaction_max_n > 0) fmax = std::min(fmax, config_.interaction_max_n);
       sim_.Interaction().Start(sim_.Data(), static_cast<ForceLeg>(leg), (2 * unit(rng_) - 1) * fmax);
     }
   }

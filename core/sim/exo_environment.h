@@ -61,6 +61,10 @@ struct ExoEnvironmentConfig {
   /// other 26 joints, the wearer model under every controller, learn to keep the balance when
   /// the exoskeleton does not follow them. Not in the paper; 0 = off.
   double exo_position_share = 0;
+  /// Training only: the stage-4 interaction forces' initial F_r is uniform in ±min(this, the
+  /// segment's f_max), N; 0 = ±f_max (§5.2 says "random" and no more). Smaller pushes are
+  /// where yielding pays: from 150 N up r_s is at most 0.125 whatever the policy does.
+  double interaction_max_n = 0;
 };
 
 /// Environment implementation; one per rollout worker thread.

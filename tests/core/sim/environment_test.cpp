@@ -578,6 +578,35 @@ class EnvironmentTest : public QObject {
     QVERIFY2(starts > 0.5 * expected && starts < 1.5 * expected, qPrintable(QString::number(starts)));
     QVERIFY(reduced_r_s);
   }
+
+  void interactionMaxBoundsTheInitialForce() {
+    // the largest force seen at the first step of each interaction, in quiet stance
+    const auto largest_start = [](double interaction_max_n) {
+      ExoEnvironmentConfig config = Config(4);
+      config.interaction_max_n = interaction_max_n;
+      ExoEnvironment env(config, test::StandingGait(test::kQuietStanceLean));
+      Obs o;
+      env.Reset(21, o.data());
+      const Act zero{};
+      double largest = 0;
+      bool was_active = false;
+      for (int i = 0; i < 1500; ++i) {
+        const StepResult r = env.Step(zero.data(), o.data());
+        const InteractionForceModel& f = env.Simulation().Interaction();
+        if (f.Active() && !was_active) largest = std::max(largest, f.Magnitude());
+        was_active = f.Active();
+        if (r.terminated || r.truncated) {
+          env.Reset(2000 + i, o.data());
+          was_active = false;
+        }
+      }
+      return largest;
+    };
+    const double bounded = largest_start(50), paper = largest_start(0);
+    qInfo("largest initial strap force: %.1f N with --interaction-max 50, %.1f N without", bounded, paper);
+    QVERIFY2(bounded > 30 && bounded <= 51, qPrintable(QString::number(bounded)));
+    QVERIFY2(paper > 100, qPrintable(QString::number(paper)));
+  }
 };
 
 QTEST_APPLESS_MAIN(EnvironmentTest)

@@ -138,8 +138,7 @@ int Train(const std::vector<std::string>& argv) {
                     << " observations (the new ones start with zero weights)\n";
         }
       } else {
-        trainer->InitializeFrom(LoadBdmgModel(*init),
-                                TrpoTrainer::ValueInit::kReset);
+        trainer->InitializeFrom(LoadBdmgModel(*init), TrpoTrainer::ValueInit::kReset);
       }
       std::cout << "stage " << stage_number << " starts from " << *init << "\n";
     }

@@ -16,7 +16,9 @@
 // (--compliance-phases, default 8; "compliance_trials"). A time to below 10 N is counted within
 // the 3 s of the force curve; null if it takes longer. Two means: over the trials that got below
 // 10 N, and over all trials with the others counted as 3 s ("mean_time_censored_3s_s"), which
-// compares policies that succeed in different numbers of trials.
+// compares policies that succeed in different numbers of trials. Per trial also the peak force
+// of its 3 s and whether the walk fell ("peak_force_n", "fell"): a trial that never gets below
+// 10 N has usually saturated at f_max, the swing having carried the thigh away from the aim.
 
 #include <algorithm>
 #include <cmath>
@@ -53,9 +55,11 @@ bool BZeroBeforeFall(const std::vector<Sample>& s) {
 }
 
 // One §5.3 compliance trial: the 40 N of resources/protocols/compliance_check.json on the right
-// thigh at `at_s`, from `phase`; the force curve over 3 s and when it first fell below 10 N.
+// thigh at `at_s`, from `phase`; the force curve over 3 s, its peak, and when it first fell
+// below 10 N.
 struct ComplianceTrial {
   double applied_at_s = -1, time_to_below_s = -1;  // -1: never
+  double peak_force_n = 0;                         // over the curve's 3 s
   bool fell = false;
   nlohmann::json curve = nlohmann::json::array();  // [time s, force N]
 };
@@ -72,7 +76,10 @@ ComplianceTrial RunComplianceTrial(app::SimulatedSessionOptions c, std::shared_p
   for (const Sample& s : r.samples) {
     if (t.applied_at_s < 0 && (s.flags & kSamplePerturbed)) t.applied_at_s = s.time_s;
     if (t.applied_at_s < 0) continue;
-    if (s.time_s <= t.applied_at_s + 3.0) t.curve.push_back({s.time_s, s.force_n});
+    if (s.time_s <= t.applied_at_s + 3.0) {
+      t.curve.push_back({s.time_s, s.force_n});
+      t.peak_force_n = std::max(t.peak_force_n, s.force_n);
+    }
     if (below < 0 && s.time_s > t.applied_at_s && s.force_n < 10.0) below = s.time_s;
   }
   if (t.applied_at_s >= 0 && below >= 0 && below <= t.applied_at_s + 3.0) t.time_to_below_s = below - t.applied_at_s;
@@ -196,12 +203,15 @@ int Evaluate(const std::vector<std::string>& argv) {
                      {"time_to_below_10n_s", TimeJson(check.time_to_below_s)},
                      {"force_curve", check.curve}};
   // one trial depends on where in the gait the force lands: the same check from N phases
-  nlohmann::json times = nlohmann::json::array();
+  nlohmann::json times = nlohmann::json::array(), trial_peaks = nlohmann::json::array(),
+                 trial_fell = nlohmann::json::array();
   int met = 0;
   double sum = 0;
   for (int k = 0; k < phases; ++k) {
     const ComplianceTrial t = RunComplianceTrial(c, gait, static_cast<double>(k) / phases, compliance_at);
     times.push_back(TimeJson(t.time_to_below_s));
+    trial_peaks.push_back(t.peak_force_n);
+    trial_fell.push_back(t.fell);
     if (t.time_to_below_s >= 0) {
       ++met;
       sum += t.time_to_below_s;
@@ -211,7 +221,9 @@ int Evaluate(const std::vector<std::string>& argv) {
                             {"below_10n_within_3s", met},
                             {"mean_time_to_below_10n_s", met > 0 ? nlohmann::json(sum / met) : nlohmann::json()},
                             {"mean_time_censored_3s_s", (sum + 3.0 * (phases - met)) / phases},
-                            {"time_to_below_10n_s", times}};
+                            {"time_to_below_10n_s", times},
+                            {"peak_force_n", trial_peaks},
+                            {"fell", trial_fell}};
   if (args.Flag("json")) {
     std::cout << j.dump() << "\n";
   } else {

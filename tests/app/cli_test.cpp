@@ -235,6 +235,18 @@ class CliTest : public QObject {
       QVERIFY(t.toDouble() > 0 && t.toDouble() <= 3.0);
     }
     QCOMPARE(trials["below_10n_within_3s"].toInt(), met);
+    // per trial its peak force, bounded by the thigh's f_max, and above 10 N in a trial that
+    // never got below it (0 is possible: an interaction ended within its first tick shows in
+    // no sample's force); and whether the walk fell
+    const QJsonArray peaks = trials["peak_force_n"].toArray(), fell = trials["fell"].toArray();
+    QCOMPARE(peaks.size(), 8);
+    QCOMPARE(fell.size(), 8);
+    for (int k = 0; k < 8; ++k) {
+      const double peak = peaks[k].toDouble();
+      QVERIFY2(peak >= 0 && peak <= 300.0 + 1e-6, qPrintable(Describe(r)));
+      if (times[k].isNull()) QVERIFY2(peak >= 10, qPrintable(Describe(r)));
+      QVERIFY(fell[k].isBool());
+    }
     QCOMPARE(trials["mean_time_to_below_10n_s"].isNull(), met == 0);
     // the censored mean counts the trials that stayed above 10 N as 3 s
     double censored = 0;

@@ -7,6 +7,7 @@
 
 #include "core/learn/trpo_trainer.h"
 #include "core/nn/binary_io.h"
+#include "core/nn/model_file.h"
 #include "core/nn/serialization.h"
 
 namespace exo {
@@ -183,12 +184,20 @@ int TrpoTrainer::InitializeFromCheckpoint(const std::string& path, ValueInit val
     CheckSizes(s.observation_size, s.action_size,
                "TrpoTrainer::InitializeFromCheckpoint: checkpoint '" + path + "'");
   }
-  policy_ = upgrade ? GaussianPolicy(s.policy.mean_network().WithExtraInputs(extra), s.policy.log_std())
-                    : std::move(s.policy);
-  normalizer_ = upgrade ? s.normalizer.WithExtraFeatures(extra) : std::move(s.normalizer);
+  if (upgrade) {  // the widening a model file of an older appended spec gets on load
+    const PolicyModel wide =
+        PolicyModel(s.config.observation_spec_version, std::move(s.policy), std::move(s.normalizer),
+                    std::move(s.value))
+            .WithExtraObservations(extra, config_.observation_spec_version);
+    s.policy = wide.policy();
+    s.normalizer = wide.normalizer();
+    s.value = *wide.value();
+  }
+  policy_ = std::move(s.policy);
+  normalizer_ = std::move(s.normalizer);
   ResetValueNetwork();
   if (value == ValueInit::kKeep) {
-    value_ = upgrade ? ValueNetwork(s.value.network().WithExtraInputs(extra)) : std::move(s.value);
+    value_ = std::move(s.value);
     if (!upgrade) value_adam_ = std::move(s.value_adam);
   }
   iteration_ = 0;

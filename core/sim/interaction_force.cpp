@@ -33,7 +33,7 @@ InteractionForceModel::InteractionForceModel(const mjModel* m, InteractionForceC
     s.body = RequireId(m, mjOBJ_BODY, names[i][2]);
     s.parent_body = m->body_parentid[s.body];
     const bool thigh = i < 2;
-    s.radius = thigh ? 0.24 : 0.19;
+    s.radius = thigh ? kThighCentreRadiusM : kShankCentreRadiusM;
     // x(θ) = -r sin θ: the extremes of x over the joint's arc (paper §5.2's θ_xmin, θ_xmax)
     s.theta_xmin = thigh ? 1.0 : 1.57;   // most extended thigh / most flexed shank: x minimal
     s.theta_xmax = thigh ? -1.57 : 0.0;  // most flexed thigh / straight shank: x maximal

@@ -31,9 +31,9 @@ constexpr const char* InteractionEndText(InteractionEnd why) {
 /// Parameters of the strap model. Defaults are the paper's (§2.2, §5.2).
 struct InteractionForceConfig {
   double stiffness = kStrapStiffnessNPerM;  ///< strap stiffness k, N/m
-  double f_max_hip = 300;      ///< f_max of the thigh (hip joint), N
-  double f_max_knee = 65;      ///< f_max of the shank (knee joint), N
-  double f_min = 10;           ///< f_min: below it the wearer is satisfied, N
+  double f_max_hip = kFMaxHipN;    ///< f_max of the thigh (hip joint), N
+  double f_max_knee = kFMaxKneeN;  ///< f_max of the shank (knee joint), N
+  double f_min = kFMinN;           ///< f_min: below it the wearer is satisfied, N
   double timeout_s = 3.0;      ///< an interaction ends at the latest after this time, s
 };
 

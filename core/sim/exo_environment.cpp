@@ -88,10 +88,17 @@ StepResult ExoEnvironment::Step(const float* action, float* observation) {
     }
   }
   const double previous_x = sim_.PelvisPosition().x();
+  const double force_before = sim_.Interaction().Magnitude();
+  const uint32_t ended_before = sim_.Interaction().EndedCount();
   ActionToTargets(sim_.Reference(), action, &targets_);
   if (exo_position_) ExoReferenceTargets(sim_.Reference(), &targets_);  // as PositionController
   const TickStatus status = sim_.Step(targets_);
   last_ = ComputeRewards(sim_, previous_x, config_.balance_shaping_m);
+  if (config_.yield_shaping_n > 0) {
+    const InteractionForceModel& f = sim_.Interaction();
+    const bool timed_out = f.EndedCount() != ended_before && f.LastEnd() == InteractionEnd::kTimeout;
+    if (!timed_out) last_.r_y = (force_before - f.Magnitude()) / config_.yield_shaping_n;
+  }
   ++steps_;
   StepResult result;
   result.terminated = status != TickStatus::kOk || OffCourse();

@@ -19,8 +19,13 @@ struct RewardTerms {
   double r_f = 0;  ///< 0.5 (x_t - x_{t-1}), pelvis x, m
   double r_b = 0;  ///< 1 if b = 1 and r_f > 0.005 (pelvis faster than 0.5 m/s at 50 Hz)
   double r_s = 0;  ///< 1 if f_x < f_min else ((f_max - f_x)/f_max)^3
-  /// Weighted sum of a stage (Table 2).
-  double Total(const StageConfig& s) const { return s.w_h * r_h + s.w_f * r_f + s.w_b * r_b + s.w_s * r_s; }
+  /// Training only, not in the paper: (f_x before the step - f_x after it) / yield_shaping_n
+  /// while an interaction lasts (ExoEnvironmentConfig::yield_shaping_n); 0 when off.
+  double r_y = 0;
+  /// Weighted sum of a stage (Table 2), plus r_y unweighted (its scale is yield_shaping_n).
+  double Total(const StageConfig& s) const {
+    return s.w_h * r_h + s.w_f * r_f + s.w_b * r_b + s.w_s * r_s + r_y;
+  }
 };
 
 /// Computes the reward terms after a step; `previous_x` is the pelvis x before it.
@@ -65,6 +70,14 @@ struct ExoEnvironmentConfig {
   /// segment's f_max), N; 0 = ±f_max (§5.2 says "random" and no more). Smaller pushes are
   /// where yielding pays: from 150 N up r_s is at most 0.125 whatever the policy does.
   double interaction_max_n = 0;
+  /// Training only: the force scale of the yield reward r_y, N; 0 = off. r_y pays for every
+  /// newton the interaction force drops within a control step and charges for every newton it
+  /// grows, so over one interaction it sums to (F at the start - F at the end) / this, and to
+  /// F_start / this when the leg reaches the wearer's aim. A timed-out interaction pays
+  /// nothing for its drop to 0. Not in the paper: its r_s pays for the force's size only, flat
+  /// at 1 below f_min and nearly flat near f_max, and two stage-4 runs on spec v4 (session 8)
+  /// did not learn to use the force's direction (model card).
+  double yield_shaping_n = 0;
 };
 
 /// Environment implementation; one per rollout worker thread.

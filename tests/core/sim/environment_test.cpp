@@ -1,6 +1,6 @@
 // ExoEnvironment (core/sim/exo_environment.h): reproducible resets, the spec-v3 observation
 // layout (core/control/observation.h), the rewards of §2.2 by hand, Table 2/10 stages and the
-// episode's end.
+// episode's end, and the training-only yield reward.
 #include <QtTest>
 
 #include <array>
@@ -606,6 +606,61 @@ class EnvironmentTest : public QObject {
     qInfo("largest initial strap force: %.1f N with --interaction-max 50, %.1f N without", bounded, paper);
     QVERIFY2(bounded > 30 && bounded <= 51, qPrintable(QString::number(bounded)));
     QVERIFY2(paper > 100, qPrintable(QString::number(paper)));
+  }
+
+  void yieldRewardFollowsTheForceDrop_data() {
+    QTest::addColumn<ForceLeg>("leg");
+    QTest::addColumn<double>("f_r");
+    QTest::addColumn<double>("timeout_s");
+    QTest::addColumn<bool>("walking");
+    QTest::addColumn<bool>("timeout");
+    // walking, the swing carries the thigh towards a forward aim until the wearer is satisfied;
+    // standing, the held thigh stays short of its aim until the timeout
+    QTest::newRow("swing satisfies") << ForceLeg::kRightThigh << 40.0 << 3.0 << true << false;
+    QTest::newRow("standing times out") << ForceLeg::kLeftThigh << -120.0 << 0.5 << false << true;
+  }
+  void yieldRewardFollowsTheForceDrop() {
+    QFETCH(ForceLeg, leg);
+    QFETCH(double, f_r);
+    QFETCH(double, timeout_s);
+    QFETCH(bool, walking);
+    QFETCH(bool, timeout);
+    ExoEnvironmentConfig config = Config(1);  // no random interactions
+    config.yield_shaping_n = 20;
+    config.sim.force.timeout_s = timeout_s;
+    ExoEnvironment env(config, walking ? test::WalkingGait() : test::StandingGait(test::kQuietStanceLean));
+    Obs o;
+    env.Reset(1, o.data());
+    const Act zero{};
+    for (int i = 0; i < 10; ++i) env.Step(zero.data(), o.data());
+    InteractionForceModel& f = env.Simulation().Interaction();
+    f.Start(env.Simulation().Data(), leg, f_r);
+    const double start = f.Magnitude();
+    double sum = 0, last_force = start;
+    for (int i = 0; i < 250 && f.Active(); ++i) {
+      const double before = f.Magnitude();
+      const StepResult r = env.Step(zero.data(), o.data());
+      const RewardTerms& t = env.LastRewards();
+      if (f.Active() || f.LastEnd() != InteractionEnd::kTimeout) {
+        QCOMPARE(t.r_y, (before - f.Magnitude()) / 20.0);
+      } else {
+        QCOMPARE(t.r_y, 0.0);  // a timeout is not the wearer satisfied
+      }
+      QCOMPARE(r.reward, t.Total(config.stage));
+      sum += t.r_y;
+      if (f.Active()) last_force = f.Magnitude();
+    }
+    QVERIFY(!f.Active());
+    QCOMPARE(f.LastEnd() == InteractionEnd::kTimeout, timeout);
+    const double expected = (start - (timeout ? last_force : 0.0)) / 20.0;
+    qInfo("%.1f N start, ended with %.1f N: r_y sums to %.3f", start, last_force, sum);
+    QVERIFY(std::abs(sum - expected) < 1e-9);
+    // off by default: the paper's rewards
+    ExoEnvironment paper(Config(1), test::StandingGait(test::kQuietStanceLean));
+    paper.Reset(1, o.data());
+    paper.Simulation().Interaction().Start(paper.Simulation().Data(), leg, f_r);
+    paper.Step(zero.data(), o.data());
+    QCOMPARE(paper.LastRewards().r_y, 0.0);
   }
 };
 

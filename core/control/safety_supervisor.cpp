@@ -28,8 +28,10 @@ SafetyVerdict SafetySupervisor::Check(const RobotState& state, const BackendHeal
   if (overruns_in_row_ >= limits_.max_consecutive_overruns) {
     decide(SafetyReaction::kStop, kSafetyOverrun, "the control loop missed its deadline repeatedly: stopped");
   }
-  if (state.force_n > limits_.force_threshold_n) {
-    decide(SafetyReaction::kHold, kSafetyForce, "interaction force above the safety threshold: holding");
+  if (state.force_n > limits_.force_hold_n) {
+    decide(SafetyReaction::kHold, kSafetyForceLimit, "interaction force above the wearer's limit: holding");
+  } else if (state.force_n > limits_.force_threshold_n) {
+    decide(SafetyReaction::kWarn, kSafetyForce, "interaction force above the safety threshold");
   }
   for (std::size_t e = 0; e < kExoJointCount; ++e) {
     const std::size_t j = kExoJointIndex[e];

@@ -6,15 +6,25 @@
 //   non-finite command ............................ hold
 //   target outside the joint's range .............. clamp to the range
 //   target step above the command-rate limit ...... clamp the step
-//   interaction force above the safety threshold .. hold (180 N, paper §6 Experiment 2)
+//   interaction force above the safety threshold .. warn (180 N, paper §6 Experiment 2)
+//   interaction force above the wearer's limit .... hold (300 N, f_max of the hip, §2.2)
 //   measured joint speed above its limit .......... stop
 //   control-loop overruns in a row ................ stop
 //   backend health: heartbeat lost, EMCY, bus error  stop
 // An event is due at the onset of each condition (SafetyVerdict::onset), not on every tick.
+// "warn" records the event and leaves the command as it is. Decision (session 9): the safety
+// threshold warns and does not hold. In the paper, 180 N is where the corrector takes over
+// (Experiment 2: the BDMG went above 180 N and the corrected command kept the force within
+// 205 N), and a hold there took that over from the controller. Measured with a hold at 180 N:
+// the BDMG and the optimal controller fell in 23 and 25 of 32 Experiment-2 episodes, against
+// 10 and 8 without it, because freezing the exo joints in the middle of a step stops the walk
+// while the wearer's strap force stays; and in none of 13 of the 32 compliance trials did the
+// swing carry the held thigh to the wearer's aim (models/bdmg/MODEL_CARD.md).
 
 #include <array>
 #include <cstdint>
 
+#include "core/control/recognizer_input.h"
 #include "core/control/robot_state.h"
 
 namespace exo {
@@ -31,7 +41,8 @@ struct SafetyLimits {
   std::array<JointSafetyLimits, kExoJointCount> joints = {{
       {-2.0, 0.55, 8.0, 0.1}, {-2.0, 0.55, 8.0, 0.1},  // hips (flexion is negative)
       {0.0, 2.3, 8.0, 0.15}, {0.0, 2.3, 8.0, 0.15}}};  // knees
-  double force_threshold_n = 180;  ///< interaction-force safety threshold
+  double force_threshold_n = 180;       ///< interaction-force safety threshold: warn above, N
+  double force_hold_n = kFMaxHipN;      ///< interaction force above which the exo holds, N
   int max_consecutive_overruns = 3;
 };
 
@@ -44,7 +55,7 @@ struct BackendHealth {
 };
 
 /// The reaction decided for this tick, in increasing severity.
-enum class SafetyReaction { kNone, kClamped, kHold, kStop };
+enum class SafetyReaction { kNone, kWarn, kClamped, kHold, kStop };
 
 /// Verdict of one check. `message` is a static string a clinician can read.
 struct SafetyVerdict {
@@ -57,7 +68,8 @@ struct SafetyVerdict {
 /// Stable codes of safety conditions (stored as event codes).
 enum SafetyCode : int {
   kSafetyOk = 0, kSafetyNonFinite = 1, kSafetyRange = 2, kSafetyRate = 3, kSafetySpeed = 4,
-  kSafetyForce = 5, kSafetyOverrun = 6, kSafetyHeartbeat = 7, kSafetyEmcy = 8, kSafetyBus = 9
+  kSafetyForce = 5, kSafetyOverrun = 6, kSafetyHeartbeat = 7, kSafetyEmcy = 8, kSafetyBus = 9,
+  kSafetyForceLimit = 10
 };
 
 /// Checks and, for clamps, edits the command. Control thread; never allocates or throws.

@@ -39,7 +39,8 @@ class SafetySupervisorTest : public QObject {
     QTest::addColumn<int>("code");
     QTest::newRow("non-finite") << 0 << int(SafetyReaction::kHold) << int(kSafetyNonFinite);
     QTest::newRow("range") << 1 << int(SafetyReaction::kClamped) << int(kSafetyRange);
-    QTest::newRow("force 181 N") << 2 << int(SafetyReaction::kHold) << int(kSafetyForce);
+    QTest::newRow("force 181 N") << 2 << int(SafetyReaction::kWarn) << int(kSafetyForce);
+    QTest::newRow("force 301 N") << 7 << int(SafetyReaction::kHold) << int(kSafetyForceLimit);
     QTest::newRow("speed") << 3 << int(SafetyReaction::kStop) << int(kSafetySpeed);
     QTest::newRow("heartbeat") << 4 << int(SafetyReaction::kStop) << int(kSafetyHeartbeat);
     QTest::newRow("emcy") << 5 << int(SafetyReaction::kStop) << int(kSafetyEmcy);
@@ -63,7 +64,9 @@ class SafetySupervisorTest : public QObject {
       case 4: h.heartbeat_lost = true; break;
       case 5: h.emcy = true; break;
       case 6: h.bus_error = true; break;
+      case 7: s.force_n = 301; break;
     }
+    const JointTargets before = t;
     const SafetyVerdict v = sup.Check(s, h, false, &t);
     QCOMPARE(int(v.reaction), reaction);
     QCOMPARE(v.code, code);
@@ -76,6 +79,10 @@ class SafetySupervisorTest : public QObject {
       }
     }
     if (condition == 1) QCOMPARE(t.q[knee], 2.3);
+    if (reaction == int(SafetyReaction::kWarn)) {
+      QVERIFY(t.q == before.q);  // a warning leaves the command to the controller
+      QVERIFY(t.qd == before.qd);
+    }
   }
 
   void forceExactlyAtThresholdPasses() {

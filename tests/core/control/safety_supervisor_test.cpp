@@ -40,7 +40,7 @@ class SafetySupervisorTest : public QObject {
     QTest::newRow("non-finite") << 0 << int(SafetyReaction::kHold) << int(kSafetyNonFinite);
     QTest::newRow("range") << 1 << int(SafetyReaction::kClamped) << int(kSafetyRange);
     QTest::newRow("force 181 N") << 2 << int(SafetyReaction::kWarn) << int(kSafetyForce);
-    QTest::newRow("force 301 N") << 7 << int(SafetyReaction::kHold) << int(kSafetyForceLimit);
+    QTest::newRow("force 311 N") << 7 << int(SafetyReaction::kHold) << int(kSafetyForceLimit);
     QTest::newRow("speed") << 3 << int(SafetyReaction::kStop) << int(kSafetySpeed);
     QTest::newRow("heartbeat") << 4 << int(SafetyReaction::kStop) << int(kSafetyHeartbeat);
     QTest::newRow("emcy") << 5 << int(SafetyReaction::kStop) << int(kSafetyEmcy);
@@ -64,7 +64,7 @@ class SafetySupervisorTest : public QObject {
       case 4: h.heartbeat_lost = true; break;
       case 5: h.emcy = true; break;
       case 6: h.bus_error = true; break;
-      case 7: s.force_n = 301; break;
+      case 7: s.force_n = 311; break;
     }
     const JointTargets before = t;
     const SafetyVerdict v = sup.Check(s, h, false, &t);
@@ -85,13 +85,15 @@ class SafetySupervisorTest : public QObject {
     }
   }
 
-  void forceExactlyAtThresholdPasses() {
+  void forceAtThresholdPassesAndAtTheLimitWarns() {
     SafetySupervisor sup;
     RobotState s;
     JointTargets t;
     Neutral(&s, &t);
     s.force_n = 180;
     QCOMPARE(sup.Check(s, {}, false, &t).reaction, SafetyReaction::kNone);
+    s.force_n = 300.00000000000006;  // a strap saturated at the hip's f_max, after rounding
+    QCOMPARE(sup.Check(s, {}, false, &t).reaction, SafetyReaction::kWarn);
   }
 
   void rateLimitsSteps() {

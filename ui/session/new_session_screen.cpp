@@ -15,6 +15,7 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
+#include "core/control/safety_supervisor.h"
 #include "core/sim/exo_simulation.h"
 #include "database/database_error.h"
 #include "database/patient_repository.h"
@@ -176,16 +177,17 @@ NewSessionScreen::NewSessionScreen(UiContext& context, QWidget* parent)
   howForm->addRow(tr("Body-weight support"),
                   messages_.wrap(QStringLiteral("body_weight_support_pct"), support_));
   howForm->addRow(QString(), note(tr("Simulation: a harness lifts this share of the weight at the "
-                                     "pelvis (at most 50 %). Note: until a trained BDMG is installed, "
-                                     "the simulated wearer follows the reference open-loop and falls "
-                                     "after about a second of walking, with or without support; the "
-                                     "session then ends as “fallen” and is kept.")));
+                                     "pelvis (at most 50 %).")));
   howForm->addRow(tr("Ground friction"), messages_.wrap(QStringLiteral("friction"), friction_));
   howForm->addRow(tr("f_max hip"), messages_.wrap(QStringLiteral("f_max_hip_n"), fMaxHip_));
   howForm->addRow(tr("f_max knee"), messages_.wrap(QStringLiteral("f_max_knee_n"), fMaxKnee_));
   howForm->addRow(tr("f_min"), messages_.wrap(QStringLiteral("f_min_n"), fMin_));
   howForm->addRow(tr("Safety threshold"),
                   messages_.wrap(QStringLiteral("safety_threshold_n"), threshold_));
+  howForm->addRow(QString(), note(tr("Above this strap force the session records a safety warning. "
+                                     "The exoskeleton holds its joints only above %1 N: a hold in "
+                                     "the middle of a step stops the walk while the strap still pulls.")
+                                      .arg(SafetyLimits{}.force_hold_n, 0, 'f', 0)));
   howForm->addRow(tr("Random seed"), messages_.wrap(QStringLiteral("seed"), seed_));
   howForm->addRow(tr("Notes"), notes_);
 

@@ -15,11 +15,11 @@
 // "warn" records the event and leaves the command as it is. Decision (session 9): the safety
 // threshold warns and does not hold. In the paper, 180 N is where the corrector takes over
 // (Experiment 2: the BDMG went above 180 N and the corrected command kept the force within
-// 205 N), and a hold there took that over from the controller. Measured with a hold at 180 N:
-// the BDMG and the optimal controller fell in 23 and 25 of 32 Experiment-2 episodes, against
-// 10 and 8 without it, because freezing the exo joints in the middle of a step stops the walk
-// while the wearer's strap force stays; and in none of 13 of the 32 compliance trials did the
-// swing carry the held thigh to the wearer's aim (models/bdmg/MODEL_CARD.md).
+// 205 N), and a hold there took that over from the controller. Measured with the session-4
+// BDMG: with a hold at 180 N the BDMG and the optimal controller fell in 23 and 25 of 32
+// Experiment-2 episodes, without it in 10 and 8, because freezing the exo joints in the middle
+// of a step stops the walk while the wearer's strap force stays; and in 13 of the 32 compliance
+// trials the held thigh never reached the wearer's aim (models/bdmg/MODEL_CARD.md).
 
 #include <array>
 #include <cstdint>

@@ -1,4 +1,4 @@
-// ExoEnvironment (core/sim/exo_environment.h): reproducible resets, the spec-v3 observation
+// ExoEnvironment (core/sim/exo_environment.h): reproducible resets, the spec-v4 observation
 // layout (core/control/observation.h), the rewards of §2.2 by hand, Table 2/10 stages and the
 // episode's end, and the training-only yield reward.
 #include <QtTest>

@@ -8,7 +8,8 @@ namespace exo {
 void SafetySupervisor::Reset() noexcept {
   have_last_ = false;
   overruns_in_row_ = 0;
-  last_code_ = kSafetyOk;
+  tick_ = 0;
+  last_seen_.fill(-(int64_t{1} << 40));
 }
 
 SafetyVerdict SafetySupervisor::Check(const RobotState& state, const BackendHealth& health,
@@ -63,8 +64,11 @@ SafetyVerdict SafetySupervisor::Check(const RobotState& state, const BackendHeal
   }
   for (std::size_t e = 0; e < kExoJointCount; ++e) last_[e] = targets->q[kExoJointIndex[e]];
   have_last_ = true;
-  v.onset = v.code != last_code_ && v.code != kSafetyOk;
-  last_code_ = v.code;
+  if (v.code != kSafetyOk) {
+    v.onset = tick_ - last_seen_[v.code] > limits_.event_quiet_ticks;
+    last_seen_[v.code] = tick_;
+  }
+  ++tick_;
   return v;
 }
 

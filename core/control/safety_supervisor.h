@@ -11,7 +11,10 @@
 //   measured joint speed above its limit .......... stop
 //   control-loop overruns in a row ................ stop
 //   backend health: heartbeat lost, EMCY, bus error  stop
-// An event is due at the onset of each condition (SafetyVerdict::onset), not on every tick.
+// An event is due at the onset of each condition (SafetyVerdict::onset), not on every tick: when
+// it is this tick's verdict after event_quiet_ticks without it. Decision (session 9): before,
+// any change of the tick's code was an onset, and a BDMG whose commands the rate limit clamps
+// every few ticks wrote 182 "rate-limited" events in a 20 s session, 9 a second.
 // "warn" records the event and leaves the command as it is. Decision (session 9): the safety
 // threshold warns and does not hold. In the paper, 180 N is where the corrector takes over
 // (Experiment 2: the BDMG went above 180 N and the corrected command kept the force within
@@ -46,6 +49,9 @@ struct SafetyLimits {
   /// noise (the simulated strap saturates at f_max, which rounding can put a hair above)
   double force_hold_n = kFMaxHipN + 10;
   int max_consecutive_overruns = 3;
+  /// a condition seen again within this many ticks is the same episode (no new event);
+  /// 50 = 1 s at the 50 Hz control rate
+  int event_quiet_ticks = 50;
 };
 
 /// What the backend reports of itself (hardware: CANopen heartbeats, EMCY, bus state).
@@ -71,18 +77,18 @@ struct SafetyVerdict {
 enum SafetyCode : int {
   kSafetyOk = 0, kSafetyNonFinite = 1, kSafetyRange = 2, kSafetyRate = 3, kSafetySpeed = 4,
   kSafetyForce = 5, kSafetyOverrun = 6, kSafetyHeartbeat = 7, kSafetyEmcy = 8, kSafetyBus = 9,
-  kSafetyForceLimit = 10
+  kSafetyForceLimit = 10, kSafetyCodeCount
 };
 
 /// Checks and, for clamps, edits the command. Control thread; never allocates or throws.
 class SafetySupervisor {
  public:
-  explicit SafetySupervisor(SafetyLimits limits = {}) : limits_(limits) {}
+  explicit SafetySupervisor(SafetyLimits limits = {}) : limits_(limits) { Reset(); }
   /// Call once per tick after the controller. `targets` may be clamped in place; `overrun` is
   /// whether the previous tick missed its deadline.
   SafetyVerdict Check(const RobotState& state, const BackendHealth& health, bool overrun,
                       JointTargets* targets) noexcept;
-  /// Forget the previous command (session start).
+  /// Forget the previous command and the conditions seen (session start).
   void Reset() noexcept;
   const SafetyLimits& Limits() const { return limits_; }
 
@@ -91,7 +97,8 @@ class SafetySupervisor {
   std::array<double, kExoJointCount> last_{};
   bool have_last_ = false;
   int overruns_in_row_ = 0;
-  int last_code_ = kSafetyOk;
+  int64_t tick_ = 0;
+  std::array<int64_t, kSafetyCodeCount> last_seen_{};  ///< tick each code was last the verdict
 };
 
 }  // namespace exo

@@ -114,6 +114,36 @@ class SafetySupervisorTest : public QObject {
     QVERIFY(!sup.Check(s, {}, false, &t).onset);
   }
 
+  void intermittentConditionIsOneEvent() {
+    // a command clamped every other tick for 2 s is one episode; after a quiet second, a new one
+    SafetySupervisor sup;
+    RobotState s;
+    JointTargets t;
+    Neutral(&s, &t);
+    const std::size_t hip = kExoJointIndex[0];
+    QCOMPARE(sup.Check(s, {}, false, &t).reaction, SafetyReaction::kNone);
+    int onsets = 0, clamps = 0;
+    for (int tick = 0; tick < 100; ++tick) {
+      if (tick % 2 == 0) t.q[hip] += 0.5;  // a jump every other tick, the last command otherwise
+      const SafetyVerdict v = sup.Check(s, {}, false, &t);
+      clamps += v.code == kSafetyRate ? 1 : 0;
+      onsets += v.onset ? 1 : 0;
+      t.q[hip] = std::min(t.q[hip], 0.0);  // stay inside the hip's range
+    }
+    QCOMPARE(clamps, 50);
+    QCOMPARE(onsets, 1);
+    for (int tick = 0; tick <= sup.Limits().event_quiet_ticks; ++tick) {
+      QCOMPARE(sup.Check(s, {}, false, &t).reaction, SafetyReaction::kNone);
+    }
+    t.q[hip] -= 0.5;
+    QVERIFY(sup.Check(s, {}, false, &t).onset);
+    // a different condition is its own event, and Reset forgets what was seen
+    s.force_n = 200;
+    QVERIFY(sup.Check(s, {}, false, &t).onset);
+    sup.Reset();
+    QVERIFY(sup.Check(s, {}, false, &t).onset);
+  }
+
   void stopsAfterRepeatedOverruns() {
     SafetySupervisor sup;
     RobotState s;

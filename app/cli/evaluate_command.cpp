@@ -174,7 +174,9 @@ int Evaluate(const std::vector<std::string>& argv) {
   j["tracking_error_rad"] = PerJointJson(tracking);
   j["b_information"] = {
       {"falls", static_cast<int>(p.falls)},
-      {"falls_with_b0_in_last_second_pct", p.falls > 0 ? 100.0 * p.falls_with_b0 / p.falls : 0.0},
+      // over the falls; null when there was none
+      {"falls_with_b0_in_last_second_pct", p.falls > 0 ? nlohmann::json(100.0 * p.falls_with_b0 / p.falls)
+                                                       : nlohmann::json()},
       // over the episodes that stayed up; null when none did (no steady walk to measure)
       {"b0_share_upright_pct", p.samples_upright > 0 ? nlohmann::json(100.0 * p.b0_samples_upright / p.samples_upright)
                                                      : nlohmann::json()},

@@ -212,6 +212,7 @@ class CliTest : public QObject {
     // b's share over the episodes that stayed up: none may have, then there is no share
     const QJsonObject b = j["b_information"].toObject();
     QCOMPARE(b["falls"].toInt(), fallen);
+    QCOMPARE(b["falls_with_b0_in_last_second_pct"].isNull(), fallen == 0);
     const int upright = b["upright_samples"].toInt();
     QCOMPARE(b["b0_share_upright_pct"].isNull(), upright == 0);
     if (upright > 0) QVERIFY(b["b0_share_upright_pct"].toDouble() >= 0 && b["b0_share_upright_pct"].toDouble() <= 100);

@@ -9,7 +9,7 @@ void SafetySupervisor::Reset() noexcept {
   have_last_ = false;
   overruns_in_row_ = 0;
   tick_ = 0;
-  last_seen_.fill(-(int64_t{1} << 40));
+  last_seen_.fill(-int64_t{limits_.event_quiet_ticks} - 1);  // as if last seen just before a quiet period
 }
 
 SafetyVerdict SafetySupervisor::Check(const RobotState& state, const BackendHealth& health,

@@ -41,6 +41,8 @@ struct Pooled {
   std::array<double, 4> tracking{};
   int falls_with_b0 = 0;
   double b0_samples_upright = 0, samples_upright = 0;
+  // of the episodes that fell: the samples more than 1 s before the fall (walking, not falling)
+  double b0_samples_before_fall = 0, samples_before_fall = 0;
 };
 
 // b = 0 in at least one sample of the last second before the fall (DESIGN.md "b must carry
@@ -141,6 +143,12 @@ int Evaluate(const std::vector<std::string>& argv) {
       for (int k = 0; k < 4; ++k) p.tracking[k] += m.tracking_error_rad[k] * n;
       if (r.fell) {
         p.falls_with_b0 += BZeroBeforeFall(r.samples) ? 1 : 0;
+        const double walking_until_s = r.samples.empty() ? 0 : r.samples.back().time_s - 1.0;
+        for (const Sample& s : r.samples) {
+          if (s.time_s >= walking_until_s) break;
+          p.b0_samples_before_fall += s.balanced() ? 0 : 1;
+          p.samples_before_fall += 1;
+        }
       } else {
         for (const Sample& s : r.samples) p.b0_samples_upright += s.balanced() ? 0 : 1;
         p.samples_upright += n;
@@ -180,7 +188,12 @@ int Evaluate(const std::vector<std::string>& argv) {
       // over the episodes that stayed up; null when none did (no steady walk to measure)
       {"b0_share_upright_pct", p.samples_upright > 0 ? nlohmann::json(100.0 * p.b0_samples_upright / p.samples_upright)
                                                      : nlohmann::json()},
-      {"upright_samples", static_cast<int64_t>(p.samples_upright)}};
+      {"upright_samples", static_cast<int64_t>(p.samples_upright)},
+      // of the episodes that fell, before their last second; null when there was no such sample
+      {"b0_share_before_last_second_pct",
+       p.samples_before_fall > 0 ? nlohmann::json(100.0 * p.b0_samples_before_fall / p.samples_before_fall)
+                                 : nlohmann::json()},
+      {"samples_before_last_second", static_cast<int64_t>(p.samples_before_fall)}};
   j["per_episode"] = per_episode;
   if (o.protocol) {
     std::sort(peaks.begin(), peaks.end());

@@ -216,6 +216,16 @@ class CliTest : public QObject {
     const int upright = b["upright_samples"].toInt();
     QCOMPARE(b["b0_share_upright_pct"].isNull(), upright == 0);
     if (upright > 0) QVERIFY(b["b0_share_upright_pct"].toDouble() >= 0 && b["b0_share_upright_pct"].toDouble() <= 100);
+    // and over the falls' samples before their last second (50 samples a second)
+    double walking_samples = 0;
+    for (const QJsonValue& e : episodes) {
+      const QJsonObject o = e.toObject();
+      if (o["outcome"].toString() == "fallen") walking_samples += std::max(0.0, (o["seconds"].toDouble() - 1) * 50);
+    }
+    const int before = b["samples_before_last_second"].toInt();
+    QVERIFY2(std::abs(before - walking_samples) <= 2 * fallen, qPrintable(QString::number(before)));
+    QCOMPARE(b["b0_share_before_last_second_pct"].isNull(), before == 0);
+    if (before > 0) QVERIFY(b["b0_share_before_last_second_pct"].toDouble() >= 0 && b["b0_share_before_last_second_pct"].toDouble() <= 100);
     QCOMPARE(j["tracking_error_rad"].toObject().size(), 4);
     QCOMPARE(j["zmp_support_pct"].toObject().size(), 5);
     const QJsonObject c = j["compliance"].toObject();

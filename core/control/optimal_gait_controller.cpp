@@ -51,6 +51,15 @@ double AimAngle(const RobotState& s) {
   return -std::asin(std::clamp(x / r, -1.0, 1.0));
 }
 
+// The velocity target of a corrected joint. Z lies on the segment from the BDMG's command X to
+// the reference's extreme point Y; its velocity target lies at the same fraction between theirs.
+// Keeping the BDMG's velocity instead (before session 10) fed its motion forward through the
+// drive's kd (0.1 s × kp, so 1 rad/s is worth 0.1 rad of position) and undid the correction.
+double CorrectedVelocity(double x, double y, double z, double qd_x, double qd_y) {
+  const double alpha = y != x ? (z - x) / (y - x) : 0.0;
+  return qd_x + alpha * (qd_y - qd_x);
+}
+
 }  // namespace
 
 std::shared_ptr<const SupervisedModel> LoadRecognizerModel(const std::string& path, Kind kind) {
@@ -136,7 +145,12 @@ ControlStatus OptimalGaitController::Compute(const ControlInput& in, JointTarget
   if (!verdict_.Abnormal()) return ControlStatus::kOk;
   *flags |= kControlAbnormal;
   if (corrector_.Correct(input_, &z_)) {
-    for (std::size_t e = 0; e < kExoJointCount; ++e) targets->q[kExoJointIndex[e]] = z_[e];
+    for (std::size_t e = 0; e < kExoJointCount; ++e) {
+      const std::size_t j = kExoJointIndex[e];
+      targets->q[j] = z_[e];
+      targets->qd[j] = CorrectedVelocity(x[e], input_.nearest[e], z_[e], targets->qd[j],
+                                         input_.nearest_qd[e]);
+    }
     *flags |= kControlCorrected;
   }
   if (yield_on_overload_ && verdict_.overload && in.state.force_leg != ForceLeg::kNone) {

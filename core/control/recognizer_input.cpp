@@ -52,7 +52,9 @@ void FillRecognizerInput(const RobotState& s, const std::array<double, kExoJoint
   out->command = command;
   std::array<double, kExoJointCount> exo_q;
   for (std::size_t e = 0; e < kExoJointCount; ++e) exo_q[e] = s.q[kExoJointIndex[e]];
-  out->nearest = gait.NearestPoint(exo_q).q;
+  const NearestGaitPoint y = gait.NearestPoint(exo_q);
+  out->nearest = y.q;
+  out->nearest_qd = y.qd;
   out->force_f_max = s.force_leg == ForceLeg::kNone ? SegmentFMaxN(ForceLeg::kNone) : s.force_f_max;
 }
 

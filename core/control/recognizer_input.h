@@ -99,6 +99,7 @@ struct RecognizerInput {
   // X and Y
   std::array<double, kExoJointCount> command{};
   std::array<double, kExoJointCount> nearest{};
+  std::array<double, kExoJointCount> nearest_qd{};  ///< Y's reference velocities (not a feature), rad/s
   double force_f_max = kFMaxHipN;  ///< f_max of the loaded segment (not a feature), N
 };
 

@@ -38,10 +38,14 @@ ReferenceGait::ReferenceGait(std::vector<GaitFrame> frames, double cycle_duratio
   }
   stride_ = frames_.back().root_pos.x() - frames_.front().root_pos.x();
   nearest_table_.resize(kNearestTableSize);
-  std::array<double, kJointCount> q;
   for (int i = 0; i < kNearestTableSize; ++i) {
-    JointAngles(static_cast<double>(i) / kNearestTableSize, q.data());
-    for (std::size_t e = 0; e < kExoJointCount; ++e) nearest_table_[i][e] = q[kExoJointIndex[e]];
+    NearestGaitPoint& p = nearest_table_[i];
+    p.phase = static_cast<double>(i) / kNearestTableSize;
+    const GaitState g = At(p.phase);
+    for (std::size_t e = 0; e < kExoJointCount; ++e) {
+      p.q[e] = g.q[kExoJointIndex[e]];
+      p.qd[e] = g.qd[kExoJointIndex[e]];
+    }
   }
 }
 
@@ -129,13 +133,12 @@ NearestGaitPoint ReferenceGait::NearestPoint(
   for (int i = 0; i < kNearestTableSize; ++i) {
     double d2 = 0;
     for (std::size_t e = 0; e < kExoJointCount; ++e) {
-      const double d = nearest_table_[i][e] - exo_q[e];
+      const double d = nearest_table_[i].q[e] - exo_q[e];
       d2 += d * d;
     }
     if (d2 < best_d2) {
       best_d2 = d2;
-      best.phase = static_cast<double>(i) / kNearestTableSize;
-      best.q = nearest_table_[i];
+      best = nearest_table_[i];
     }
   }
   best.distance = std::sqrt(best_d2);

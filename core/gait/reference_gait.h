@@ -29,10 +29,12 @@ struct GaitState {
   Eigen::Vector3d root_angvel = Eigen::Vector3d::Zero();  ///< rad/s, world
 };
 
-/// Result of NearestPoint: the phase and the four sagittal exo joint angles there.
+/// Result of NearestPoint: the phase and the four sagittal exo joints' angles and velocities
+/// there.
 struct NearestGaitPoint {
   double phase = 0;
-  std::array<double, kExoJointCount> q{};  ///< ExoJoint order, rad
+  std::array<double, kExoJointCount> q{};   ///< ExoJoint order, rad
+  std::array<double, kExoJointCount> qd{};  ///< ExoJoint order, rad/s
   double distance = 0;                      ///< L2 distance, rad
 };
 
@@ -82,7 +84,7 @@ class ReferenceGait {
   std::vector<GaitFrame> frames_;
   double cycle_duration_s_;
   double stride_;
-  std::vector<std::array<double, kExoJointCount>> nearest_table_;
+  std::vector<NearestGaitPoint> nearest_table_;  // NearestPoint's table (distance unused)
 };
 
 /// Wraps a phase into [0, 1).

@@ -171,14 +171,20 @@ class OptimalGaitControllerTest : public QObject {
     QVERIFY(!c.LastVerdict().overload);
     const RecognizerInput& in = c.LastInput();
     const JointTargets bdmg = BdmgTargets(Policy(), tick);
+    int moved_velocity = 0;
     for (std::size_t e = 0; e < kExoJointCount; ++e) {
       const std::size_t j = kExoJointIndex[e];
       const double x = in.command[e], y = in.nearest[e];
       QCOMPARE(x, bdmg.q[j]);
       const double expected = std::clamp(x + 0.05, std::min(x, y), std::max(x, y));
       QVERIFY(std::abs(t.q[j] - expected) < 1e-6);
-      QCOMPARE(t.qd[j], bdmg.qd[j]);  // velocity targets stay the BDMG's
+      // the velocity target lies as far between the BDMG's and Y's as Z between X and Y
+      const double alpha = (t.q[j] - x) / (y - x);
+      const double qd = bdmg.qd[j] + alpha * (in.nearest_qd[e] - bdmg.qd[j]);
+      QVERIFY2(std::abs(t.qd[j] - qd) < 1e-9, qPrintable(QString::number(t.qd[j])));
+      moved_velocity += std::abs(t.qd[j] - bdmg.qd[j]) > 1e-3 ? 1 : 0;
     }
+    QVERIFY(moved_velocity > 0);  // the check above compared something
   }
 
   void hugeCorrectionEndsOnTheBoxFace() {
@@ -189,10 +195,14 @@ class OptimalGaitControllerTest : public QObject {
     uint32_t flags = 0;
     c.Compute(tick.Input(), &t, &flags);
     const RecognizerInput& in = c.LastInput();
+    const JointTargets bdmg = BdmgTargets(Policy(), tick);
     for (std::size_t e = 0; e < kExoJointCount; ++e) {
       const double x = in.command[e], y = in.nearest[e];
       const double face = e % 2 == 0 ? std::max(x, y) : std::min(x, y);
       QCOMPARE(t.q[kExoJointIndex[e]], face);
+      // on Y's face the reference's velocity, on X's the BDMG's
+      const double qd = face == y ? in.nearest_qd[e] : bdmg.qd[kExoJointIndex[e]];
+      QVERIFY(std::abs(t.qd[kExoJointIndex[e]] - qd) < 1e-9);
     }
   }
 
@@ -382,6 +392,7 @@ class OptimalGaitControllerTest : public QObject {
     std::array<double, kExoJointCount> exo;
     for (std::size_t e = 0; e < kExoJointCount; ++e) exo[e] = tick.state.q[kExoJointIndex[e]];
     QCOMPARE(in.nearest, Gait()->NearestPoint(exo).q);
+    QCOMPARE(in.nearest_qd, Gait()->NearestPoint(exo).qd);
     // strap centres from the angles: right thigh about right_hip_y, left shank about left_knee_y
     QVERIFY(std::abs(in.segment_centre[0] + 0.24 * std::sin(tick.state.q[17])) < 1e-12);
     QVERIFY(std::abs(in.segment_centre[1] + 0.24 * std::cos(tick.state.q[17])) < 1e-12);

@@ -132,6 +132,12 @@ class ReferenceGaitTest : public QObject {
       const NearestGaitPoint n = g.NearestPoint(exo);
       QVERIFY2(std::abs(n.phase - phase) < 0.003, qPrintable(QString::number(n.phase)));
       QVERIFY(n.distance < 0.02);
+      // its velocities are the reference's at its phase
+      const GaitState at = g.At(n.phase);
+      for (std::size_t e = 0; e < kExoJointCount; ++e) {
+        QCOMPARE(n.q[e], at.q[kExoJointIndex[e]]);
+        QCOMPARE(n.qd[e], at.qd[kExoJointIndex[e]]);
+      }
     }
     // a pose far from the gait is matched to the closest point, never to a farther one
     const NearestGaitPoint far = g.NearestPoint({0.5, 0.5, 1.5, 1.5});

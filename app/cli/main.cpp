@@ -17,7 +17,7 @@ const char* kUsage =
     "  simulate --controller position|admittance|bdmg|optimal [--protocol FILE] [--seconds S] [--seed N]\n"
     "           [--friction F] [--frames DIR] [--json] [--model FILE] [--bws SHARE] [--yield-on-overload]\n"
     "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--friction F] [--wearer auto|reference|bdmg] [--protocol FILE] [--compliance-at S] [--compliance-phases N] [--assist A] [--yield-on-overload] [--json]\n"
-    "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL] [--seed S] [--batch STEPS] [--workers W] [--assist-adaptive START] [--heading-limit RAD] [--min-speed MPS] [--balance-shaping SIGMA] [--friction-low F] [--exo-position-share P] [--interaction-max N] [--yield-shaping N]\n"
+    "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL] [--seed S] [--batch STEPS] [--workers W] [--assist-adaptive START] [--heading-limit RAD] [--min-speed MPS] [--balance-shaping SIGMA] [--friction-low F] [--exo-position-share P] [--interaction-max N] [--yield-shaping N] [--speed-limit RAD_S]\n"
     "  plot-training --out PNG STAGE_CSV...   (reward curves of the curriculum stages, Figure 2)\n"
     "  reference-dynamics [--hold arms,trunk,leg-frontal,root-rotation] [--samples N] [--contact-height M] [--mjcf FILE] [--clip FILE] [--json]   (the reference's own ZMP, no physics)\n"
     "  patient add --db FILE --code C --name N --birth-year Y --sex female|male|other --height-m H --weight-kg W [--thigh-m L --shank-m L --diagnosis T --affected-side left|right|both|none --notes T --by WHO --json] | patient list --db FILE [--json]\n"

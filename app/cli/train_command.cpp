@@ -1,7 +1,7 @@
 // exobalance-cli train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init FILE]
 //   [--seed S] [--batch STEPS] [--workers W] [--assist-adaptive START] [--heading-limit RAD]
 //   [--min-speed MPS] [--balance-shaping SIGMA] [--friction-low F] [--exo-position-share P]
-//   [--interaction-max N] [--yield-shaping N]
+//   [--interaction-max N] [--yield-shaping N] [--speed-limit RAD_S]
 // --assist-adaptive START: instead of the stage's linear fade, the training assist starts at
 // START and follows the policy: -0.005 after an iteration whose mean episode lasts ≥ 40 % of the
 // limit, +0.005 (up to START) below 20 %. On --resume it continues from the CSV's last value.
@@ -22,6 +22,8 @@
 // instead of ±f_max (ExoEnvironmentConfig). Pass it again on --resume.
 // --yield-shaping N: adds the yield reward r_y, (drop of the interaction force in a control
 // step) / N (ExoEnvironmentConfig). Pass it again on --resume.
+// --speed-limit RAD_S: a training episode ends, as a fall does, when an exo joint moves faster
+// than RAD_S (the session's safety supervisor stops at 8 rad/s). Pass it again on --resume.
 // One progress line per iteration, a CSV log (train.csv), a checkpoint every 20 iterations
 // (Table 10's saving interval) and on SIGINT/SIGTERM, a reward plot (reward.png).
 
@@ -78,7 +80,7 @@ double LastAssist(const std::string& csv_path, double fallback) {
 int Train(const std::vector<std::string>& argv) {
   const Args args(argv, {"stage", "resume", "steps", "out", "init", "seed", "batch", "workers", "assist-adaptive",
                              "heading-limit", "min-speed", "balance-shaping", "friction-low",
-                             "exo-position-share", "interaction-max", "yield-shaping"}, {});
+                             "exo-position-share", "interaction-max", "yield-shaping", "speed-limit"}, {});
   if (!args.Has("stage")) throw UsageError("--stage N (1-4) is required");
   const int stage_number = static_cast<int>(args.Integer("stage", 1, 1, 4));
   const StageConfig stage = Stage(stage_number);
@@ -108,6 +110,7 @@ int Train(const std::vector<std::string>& argv) {
   env_config.exo_position_share = args.Number("exo-position-share", 0.0, 0.0, 1.0);
   env_config.interaction_max_n = args.Number("interaction-max", 0.0, 0.0, 1000.0);
   env_config.yield_shaping_n = args.Number("yield-shaping", 0.0, 0.0, 1000.0);
+  env_config.exo_speed_limit_rad_s = args.Number("speed-limit", 0.0, 0.0, 100.0);
   if (env_config.yield_shaping_n > 0 && env_config.yield_shaping_n < 1) {
     throw UsageError("--yield-shaping must be 0 (off) or at least 1 N");
   }

@@ -69,6 +69,14 @@ bool ExoEnvironment::OffCourse() {
          (config_.min_speed_mps > 0 && speed_ < config_.min_speed_mps);
 }
 
+bool ExoEnvironment::OverSpeed() const {
+  if (config_.exo_speed_limit_rad_s <= 0) return false;
+  for (std::size_t j : kExoJointIndex) {
+    if (std::abs(state_.qd[j]) > config_.exo_speed_limit_rad_s) return true;
+  }
+  return false;
+}
+
 void ExoEnvironment::Observe(float* observation) {
   sim_.FillState(&state_);
   BuildObservation(state_, sim_.Reference(), sim_.Phase(), observation);
@@ -100,11 +108,11 @@ StepResult ExoEnvironment::Step(const float* action, float* observation) {
     if (!timed_out) last_.r_y = (force_before - f.Magnitude()) / config_.yield_shaping_n;
   }
   ++steps_;
+  Observe(observation);
   StepResult result;
-  result.terminated = status != TickStatus::kOk || OffCourse();
+  result.terminated = status != TickStatus::kOk || OffCourse() || OverSpeed();
   result.reward = status == TickStatus::kNonFinite ? 0.0 : last_.Total(config_.stage);
   result.truncated = !result.terminated && steps_ >= max_steps_;
-  Observe(observation);
   if (status == TickStatus::kNonFinite) {
     for (std::size_t i = 0; i < kObservationSize; ++i) observation[i] = 0.0f;
   }

@@ -78,6 +78,12 @@ struct ExoEnvironmentConfig {
   /// at 1 below f_min and nearly flat near f_max, and two stage-4 runs on spec v4 (session 8)
   /// did not learn to use the force's direction (model card).
   double yield_shaping_n = 0;
+  /// Training only: the episode ends, as a fall does, when an exo joint's measured speed is
+  /// above this after a control step, rad/s; 0 = off. A session's safety supervisor stops at
+  /// SafetyLimits::speed_max (8 rad/s, the drives' no-load speed), which training never saw:
+  /// the session-9 policy's swing knee passed it in 2-12 % of 20 s walks, mostly 0.24 s after a
+  /// start in early swing (model card).
+  double exo_speed_limit_rad_s = 0;
 };
 
 /// Environment implementation; one per rollout worker thread.
@@ -99,6 +105,7 @@ class ExoEnvironment final : public Environment {
   void Observe(float* observation);
   double PelvisYaw() const;
   bool OffCourse();  // updates heading_ and speed_; true when either is beyond its limit
+  bool OverSpeed() const;  // an exo joint faster than exo_speed_limit_rad_s (state_ after Observe)
 
   ExoEnvironmentConfig config_;
   ExoSimulation sim_;

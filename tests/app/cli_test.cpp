@@ -88,6 +88,8 @@ class CliTest : public QObject {
         << QStringList{"train", "--stage", "4", "--friction-low", "0.01"} << QStringList{"--friction-low"};
     QTest::newRow("yield shaping below 1 N")
         << QStringList{"train", "--stage", "4", "--yield-shaping", "0.5"} << QStringList{"--yield-shaping"};
+    QTest::newRow("negative speed limit")
+        << QStringList{"train", "--stage", "4", "--speed-limit", "-1"} << QStringList{"--speed-limit"};
     QTest::newRow("unknown command") << QStringList{"fly"} << QStringList{"fly"};
     QTest::newRow("no command") << QStringList{} << QStringList{"usage"};
   }

@@ -465,6 +465,29 @@ class EnvironmentTest : public QObject {
     QVERIFY(!env.Simulation().Fallen());
   }
 
+  // --speed-limit: the episode ends, as a fall does, once an exo joint's measured speed is above
+  // the limit after a step; just below the speed the first step reaches it ends, just above not
+  void speedLimitEndsTheEpisode() {
+    const Act zero{};
+    Obs o;
+    ExoEnvironment free(Config(), test::WalkingGait());
+    free.Reset(3, o.data());
+    QVERIFY(!free.Step(zero.data(), o.data()).terminated);
+    RobotState s;
+    free.Simulation().FillState(&s);
+    double fastest = 0;
+    for (std::size_t j : kExoJointIndex) fastest = std::max(fastest, std::abs(s.qd[j]));
+    QVERIFY2(fastest > 0.1, qPrintable(QString::number(fastest)));
+    for (const auto& [limit, ends] : {std::pair{fastest - 0.01, true}, std::pair{fastest + 0.01, false}}) {
+      ExoEnvironmentConfig c = Config();
+      c.exo_speed_limit_rad_s = limit;
+      ExoEnvironment env(c, test::WalkingGait());
+      env.Reset(3, o.data());
+      QCOMPARE(env.Step(zero.data(), o.data()).terminated, ends);
+      QVERIFY(!env.Simulation().Fallen());
+    }
+  }
+
   // --friction-low: each episode's floor friction is drawn from [low, the stage's], the same for
   // the same seed; off, every episode has the stage's friction
   void episodeFrictionIsDrawnFromTheRange() {

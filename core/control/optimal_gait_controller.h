@@ -14,7 +14,8 @@
 // when Z replaced X (the session runner turns both into events).
 // Fallbacks: non-finite BDMG output → kHold; non-finite recognizer output → no flag, the BDMG
 // command stands; non-finite corrector output → kControlAbnormal only, the BDMG command stands.
-// The velocity targets stay the BDMG's.
+// A corrected joint's velocity target lies as far between the BDMG's and the reference's at Y
+// as Z lies between X and Y (session 10; before, it stayed the BDMG's).
 
 #include <array>
 #include <memory>

@@ -85,7 +85,8 @@ std::vector<Column> SampleColumns(bool degrees) {
       {"balanced", kSampleBalanced},   {"zmp_inside", kSampleZmpInside},
       {"perturbed", kSamplePerturbed},
       {"fallen", kSampleFallen},       {"abnormal", kSampleAbnormal},
-      {"corrected", kSampleCorrected}, {"safety_hold", kSampleSafetyHold}};
+      {"corrected", kSampleCorrected}, {"safety_hold", kSampleSafetyHold},
+      {"force_above_threshold", kSampleForceAboveThreshold}};
   for (const auto& [name, bit] : flags) {
     c.push_back({name, "0/1", [bit](const Sample& s) { return (s.flags & bit) ? 1.0 : 0.0; }, {}});
   }

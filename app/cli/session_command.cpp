@@ -265,8 +265,9 @@ int Run(const std::vector<std::string>& argv) {
     for (auto key : kExoJointKeys) {
       std::cout << " " << key << " " << MetricOr(metrics, "tracking_error_" + std::string(key), 0);
     }
-    std::cout << "\n  peak interaction force " << MetricOr(metrics, "peak_force", 0)
-              << " N, falls " << MetricOr(metrics, "falls", 0) << ", distance "
+    std::cout << "\n  peak interaction force " << MetricOr(metrics, "peak_force", 0) << " N ("
+              << MetricOr(metrics, "time_above_force_threshold", 0) << " s above the safety threshold)"
+              << ", falls " << MetricOr(metrics, "falls", 0) << ", distance "
               << MetricOr(metrics, "distance", 0) << " m\n";
   }
   return 0;

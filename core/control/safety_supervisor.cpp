@@ -29,6 +29,7 @@ SafetyVerdict SafetySupervisor::Check(const RobotState& state, const BackendHeal
   if (overruns_in_row_ >= limits_.max_consecutive_overruns) {
     decide(SafetyReaction::kStop, kSafetyOverrun, "the control loop missed its deadline repeatedly: stopped");
   }
+  v.force_above_threshold = state.force_n > limits_.force_threshold_n;
   if (state.force_n > limits_.force_hold_n) {
     decide(SafetyReaction::kHold, kSafetyForceLimit, "interaction force above the wearer's limit: holding");
   } else if (state.force_n > limits_.force_threshold_n) {

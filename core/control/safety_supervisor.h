@@ -71,6 +71,9 @@ struct SafetyVerdict {
   int code = 0;                 ///< SafetyCode
   const char* message = "";
   bool onset = false;           ///< the condition began this tick (emit one event, not one per tick)
+  /// |F| above SafetyLimits::force_threshold_n this tick, whatever the reaction reported (a
+  /// rate clamp or a hold outranks the warning in `reaction`).
+  bool force_above_threshold = false;
 };
 
 /// Stable codes of safety conditions (stored as event codes).

@@ -56,6 +56,8 @@ std::vector<MetricValue> ToMetricValues(const SessionMetrics& m) {
   add("safety_hold_events", m.safety_hold_events, "count");
   add("safety_hold_ticks", m.safety_hold_ticks, "count");
   add("peak_force", m.peak_force_n, "N");
+  add("force_above_threshold_events", m.above_threshold_events, "count");
+  add("time_above_force_threshold", m.above_threshold_s, "s");
 
   const auto& responses = m.force_responses;
   const auto settled = std::count_if(responses.begin(), responses.end(),

@@ -69,6 +69,9 @@ MetricsAccumulator::PushStatus MetricsAccumulator::Push(const Sample& s) noexcep
     if (!s.balanced()) {
       imbalance_s_ += s.time_s - last_time_;
     }
+    if (s.flags & kSampleForceAboveThreshold) {
+      above_threshold_s_ += s.time_s - last_time_;
+    }
     if (s.phase < last_phase_ - 0.5) {
       ++gait_cycles_;
     }
@@ -87,6 +90,9 @@ MetricsAccumulator::PushStatus MetricsAccumulator::Push(const Sample& s) noexcep
   CountFlag(s.flags, last_flags_, first, kSampleAbnormal, abnormal_events_, abnormal_ticks_);
   CountFlag(s.flags, last_flags_, first, kSampleCorrected, corrected_events_, corrected_ticks_);
   CountFlag(s.flags, last_flags_, first, kSampleSafetyHold, safety_events_, safety_ticks_);
+  int above_threshold_ticks = 0;  // counted as time instead
+  CountFlag(s.flags, last_flags_, first, kSampleForceAboveThreshold, above_threshold_events_,
+            above_threshold_ticks);
   peak_force_ = std::max(peak_force_, s.force_n);
   if (const auto closed = force_detector_.Push(s)) {
     if (responses_.size() < responses_.capacity()) {
@@ -165,6 +171,8 @@ SessionMetrics MetricsAccumulator::Finish() const {
   m.corrected_ticks = corrected_ticks_;
   m.safety_hold_events = safety_events_;
   m.safety_hold_ticks = safety_ticks_;
+  m.above_threshold_events = above_threshold_events_;
+  m.above_threshold_s = above_threshold_s_;
   m.peak_force_n = peak_force_;
   m.force_responses = responses_;
   m.force_responses_dropped = responses_dropped_;

@@ -24,6 +24,8 @@ enum SampleFlags : uint32_t {
   kSampleFallen = 1u << 4,        ///< fall detected (DESIGN.md "Fall")
   kSampleSafetyHold = 1u << 5,    ///< the safety supervisor overrode the command
   kSampleZmpInside = 1u << 6,     ///< cart-table ZMP inside the support polygon (debounced)
+  kSampleForceAboveThreshold = 1u << 7,  ///< |F| above the session's safety threshold (sessions
+                                         ///< from session 10 on; older records never set it)
 };
 
 /// One tick. Positions are world frame (m) unless stated; angles rad, model convention

@@ -68,6 +68,10 @@ struct SessionMetrics {
   int corrected_events = 0, corrected_ticks = 0;      ///< kSampleCorrected
   int safety_hold_events = 0, safety_hold_ticks = 0;  ///< kSampleSafetyHold
   double peak_force_n = 0;                            ///< max Sample::force_n over the session
+  /// kSampleForceAboveThreshold: episodes, and the time they cover, s (a flagged sample stands
+  /// for the interval since the previous sample, as for imbalance_s)
+  int above_threshold_events = 0;
+  double above_threshold_s = 0;
   std::vector<ForceResponse> force_responses;  ///< in time order, the open one last (unsettled)
   std::size_t force_responses_dropped = 0;     ///< episodes beyond max_force_responses
   double distance_m = 0;                       ///< pelvis_x_m last - first (forward progress)

@@ -190,6 +190,7 @@ bool SessionRunner::Tick() {
   s.flags = (state_.balanced ? kSampleBalanced : 0u) | (state_.zmp_inside ? kSampleZmpInside : 0u) |
             (state_.perturbed ? kSamplePerturbed : 0u) |
             (state_.fallen ? kSampleFallen : 0u) | (hold && !paused_ ? kSampleSafetyHold : 0u) |
+            (verdict.force_above_threshold ? kSampleForceAboveThreshold : 0u) |
             ((control_flags & kControlAbnormal) ? kSampleAbnormal : 0u) |
             ((control_flags & kControlCorrected) ? kSampleCorrected : 0u);
   if (control_flags & kControlAbnormal) {

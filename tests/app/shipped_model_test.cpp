@@ -62,6 +62,32 @@ class ShippedModelTest : public QObject {
     // it walks forward at the 0.5 m/s (measured: 7.4, 6.5, 7.7, 8.2 m in 10 s)
     QVERIFY2(forward_m > 5.0, qPrintable(QString("%1 m forward on average").arg(forward_m)));
   }
+
+  // the session marks every sample whose strap force is above the safety threshold (180 N), and
+  // its metrics time them: Experiment 2 under the BDMG alone passes 180 N in 28 of 32 episodes
+  void forceAboveTheSafetyThresholdIsTimed() {
+    auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
+    app::SimulatedSessionOptions o;
+    o.session.duration_s = 4;
+    o.controller = "bdmg";
+    o.protocol = Protocol::Load(std::string(EXO_RESOURCE_DIR) + "/protocols/experiment2.json");
+    o.keep_samples = true;
+    const app::SimulatedSessionResult r = app::RunSimulatedSession(o, gait);
+    const double threshold = o.session.safety.force_threshold_n;
+    double above_s = 0;
+    int flagged = 0;
+    for (std::size_t i = 0; i < r.samples.size(); ++i) {
+      const Sample& s = r.samples[i];
+      QCOMPARE(bool(s.flags & kSampleForceAboveThreshold), s.force_n > threshold);
+      if (i > 0 && s.force_n > threshold) above_s += s.time_s - r.samples[i - 1].time_s;
+      flagged += s.force_n > threshold ? 1 : 0;
+    }
+    QVERIFY2(flagged > 0, qPrintable(QString("peak %1 N: pick a phase that passes 180 N").arg(r.metrics.peak_force_n)));
+    QVERIFY(std::abs(r.metrics.above_threshold_s - above_s) < 1e-9);
+    QVERIFY(r.metrics.above_threshold_events >= 1);
+    qInfo("%.2f s above %.0f N in %d episodes, peak %.0f N", r.metrics.above_threshold_s, threshold,
+          r.metrics.above_threshold_events, r.metrics.peak_force_n);
+  }
 };
 
 QTEST_APPLESS_MAIN(ShippedModelTest)

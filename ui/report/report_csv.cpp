@@ -122,6 +122,8 @@ std::string comparisonCsv(const TrialComparison& c, const ReportInfo& info) {
   row("session", "imbalance", "%", [](const ControllerSummary& s) { return s.imbalance_pct; });
   row("session", "peak_force", "N",
       [](const ControllerSummary& s) { return s.session_peak_force_n; });
+  row("session", "time_above_force_threshold", "s",
+      [](const ControllerSummary& s) { return s.session_above_threshold_s; });
   return out.str();
 }
 

@@ -5,7 +5,8 @@
 // windows). Sections: table11 (support_domain_20..100, the paper's Table 11 rows, %),
 // dtw_session, dtw_session_per_sample, dtw_span, tracking_error (per exo joint, rad),
 // force_response (peak N, time_to_below_<threshold>N s, impulse N s, episodes, settled),
-// session (trials, falls, duration s, distance m, imbalance %, peak_force N).
+// session (trials, falls, duration s, distance m, imbalance %, peak_force N,
+// time_above_force_threshold s).
 
 #include <string>
 

@@ -193,6 +193,8 @@ void SummaryPage(Page& pg, const TrialComparison& c, const ReportInfo& info) {
       [](const ControllerSummary& s) { return Fmt(s.imbalance_pct, 1); });
   add(QCoreApplication::translate("ReportPdf", "peak |F| of the trial, N"),
       [](const ControllerSummary& s) { return Fmt(s.session_peak_force_n, 1); });
+  add(QCoreApplication::translate("ReportPdf", "time with |F| above the safety threshold, s"),
+      [](const ControllerSummary& s) { return Fmt(s.session_above_threshold_s, 2); });
   pg.table(Columns(170, std::min(130.0, (pg.width() - 170) / std::max<std::size_t>(n, 1)), n),
            ControllerHeader(c, QString()), rows);
   pg.text(QCoreApplication::translate(

@@ -101,7 +101,7 @@ TrialComparison compareTrials(std::vector<TrialInput> inputs, const MetricsOptio
   for (const std::string& name : names) {
     ControllerSummary s;
     s.controller = name;
-    std::vector<double> duration, distance, imbalance, peak, r_peak, r_settle, r_impulse;
+    std::vector<double> duration, distance, imbalance, peak, above, r_peak, r_settle, r_impulse;
     std::array<std::vector<double>, kSupportLevels.size()> support;
     std::array<std::vector<double>, kExoJointCount> tracking, dtw, dtw_per, dtw_span;
     for (const TrialResult& t : c.trials) {
@@ -113,6 +113,7 @@ TrialComparison compareTrials(std::vector<TrialInput> inputs, const MetricsOptio
       distance.push_back(m.distance_m);
       imbalance.push_back(m.duration_s > 0 ? 100.0 * m.imbalance_s / m.duration_s : NAN);
       peak.push_back(m.peak_force_n);
+      above.push_back(m.above_threshold_s);
       for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
         support[k].push_back(m.samples > 0 ? m.support_pct[k] : NAN);
       }
@@ -138,6 +139,7 @@ TrialComparison compareTrials(std::vector<TrialInput> inputs, const MetricsOptio
     s.distance_m = summarise(distance);
     s.imbalance_pct = summarise(imbalance);
     s.session_peak_force_n = summarise(peak);
+    s.session_above_threshold_s = summarise(above);
     for (std::size_t k = 0; k < kSupportLevels.size(); ++k) s.support_pct[k] = summarise(support[k]);
     for (std::size_t e = 0; e < kExoJointCount; ++e) {
       s.tracking_error_rad[e] = summarise(tracking[e]);

@@ -127,6 +127,8 @@ ComparisonTable tableFromReport(const report::TrialComparison& c, AngleUnit unit
       [](const report::ControllerSummary& s) { return s.imbalance_pct; }, 1, 1);
   row(tr("Session"), tr("peak interaction force"), tr("N"),
       [](const report::ControllerSummary& s) { return s.session_peak_force_n; }, 1, 1);
+  row(tr("Session"), tr("time above the safety threshold"), tr("s"),
+      [](const report::ControllerSummary& s) { return s.session_above_threshold_s; }, 2, 1);
   ComparisonTable::Row falls{tr("Session"), tr("trials that fell"), tr("count"), {}};
   for (const report::ControllerSummary& s : c.controllers) {
     falls.cells.push_back(QStringLiteral("%1 / %2").arg(s.falls).arg(s.sessions.size()));

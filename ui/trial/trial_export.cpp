@@ -98,6 +98,7 @@ ComparisonTable tableFromStoredMetrics(const std::vector<SessionSummary>& sessio
   add(tr("Session"), tr("distance"), tr("m"), "distance", 2, 1);
   add(tr("Session"), tr("time in imbalance"), tr("%"), "imbalance_pct", 1, 1);
   add(tr("Session"), tr("peak interaction force"), tr("N"), "peak_force", 1, 1);
+  add(tr("Session"), tr("time above the safety threshold"), tr("s"), "time_above_force_threshold", 2, 1);
   t.notes << tr("Metrics as stored with each session at its end (mean ± sample sd over the "
                 "sessions, n in brackets).");
   return t;

@@ -91,9 +91,31 @@ class SafetySupervisorTest : public QObject {
     JointTargets t;
     Neutral(&s, &t);
     s.force_n = 180;
-    QCOMPARE(sup.Check(s, {}, false, &t).reaction, SafetyReaction::kNone);
+    SafetyVerdict v = sup.Check(s, {}, false, &t);
+    QCOMPARE(v.reaction, SafetyReaction::kNone);
+    QVERIFY(!v.force_above_threshold);
     s.force_n = 300.00000000000006;  // a strap saturated at the hip's f_max, after rounding
-    QCOMPARE(sup.Check(s, {}, false, &t).reaction, SafetyReaction::kWarn);
+    v = sup.Check(s, {}, false, &t);
+    QCOMPARE(v.reaction, SafetyReaction::kWarn);
+    QVERIFY(v.force_above_threshold);
+  }
+
+  // the force flag is set above the threshold whatever outranks the warning in the reaction
+  void forceAboveThresholdShowsUnderAClampAndAHold() {
+    SafetySupervisor sup;
+    RobotState s;
+    JointTargets t;
+    Neutral(&s, &t);
+    sup.Check(s, {}, false, &t);
+    s.force_n = 200;
+    t.q[kExoJointIndex[0]] -= 0.5;  // rate-limited: kClamped outranks kWarn
+    SafetyVerdict v = sup.Check(s, {}, false, &t);
+    QCOMPARE(v.reaction, SafetyReaction::kClamped);
+    QVERIFY(v.force_above_threshold);
+    s.force_n = 311;  // above the hold limit
+    v = sup.Check(s, {}, false, &t);
+    QCOMPARE(v.reaction, SafetyReaction::kHold);
+    QVERIFY(v.force_above_threshold);
   }
 
   void rateLimitsSteps() {

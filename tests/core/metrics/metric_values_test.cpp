@@ -28,6 +28,8 @@ exo::SessionMetrics Example() {
   m.abnormal_events = 4;
   m.abnormal_ticks = 40;
   m.peak_force_n = 55;
+  m.above_threshold_events = 3;
+  m.above_threshold_s = 0.62;
   exo::ForceResponse settled;
   settled.start_s = 3;
   settled.peak_n = 50;
@@ -93,6 +95,8 @@ class MetricValuesTest : public QObject {
     QTest::newRow("abnormal events") << "abnormal_events" << 4.0 << "count";
     QTest::newRow("abnormal ticks") << "abnormal_ticks" << 40.0 << "count";
     QTest::newRow("peak force") << "peak_force" << 55.0 << "N";
+    QTest::newRow("above threshold events") << "force_above_threshold_events" << 3.0 << "count";
+    QTest::newRow("time above threshold") << "time_above_force_threshold" << 0.62 << "s";
     QTest::newRow("responses") << "force_responses" << 2.0 << "count";
     QTest::newRow("unsettled") << "force_responses_unsettled" << 1.0 << "count";
     QTest::newRow("peak mean") << "force_response_peak_mean" << 40.0 << "N";

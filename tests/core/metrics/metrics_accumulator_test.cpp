@@ -101,7 +101,8 @@ class MetricsAccumulatorTest : public QObject {
       }
       s.flags = (abnormal[i] ? exo::kSampleAbnormal : 0u) |
                 (i == 3 || i == 4 ? 0u : exo::kSampleBalanced) |
-                (i == 0 || i >= 8 ? exo::kSampleFallen : 0u);
+                (i == 0 || i >= 8 ? exo::kSampleFallen : 0u) |
+                (i == 2 || i == 5 || i == 6 || i == 7 ? exo::kSampleForceAboveThreshold : 0u);
       s.phase = std::fmod(0.3 * i, 1.0);  // wraps after samples 3 and 6 (0.9 -> 0.2, 1.8 -> 0.1)
       s.pelvis_x_m = 2.0 + 0.05 * i;
       s.force_n = i == 6 ? 42 : 1;
@@ -117,6 +118,9 @@ class MetricsAccumulatorTest : public QObject {
     QCOMPARE(m.abnormal_ticks, 6);
     QCOMPARE(m.falls, 2);  // on the first sample, and again from sample 8
     QVERIFY(std::abs(m.imbalance_s - 0.2) < 1e-12);
+    // above the threshold: samples 2 and 5-7, each standing for the 0.1 s before it
+    QCOMPARE(m.above_threshold_events, 2);
+    QVERIFY(std::abs(m.above_threshold_s - 0.4) < 1e-12);
     QCOMPARE(m.gait_cycles, 2);
     QVERIFY(std::abs(m.distance_m - 0.45) < 1e-12);
     QVERIFY(std::abs(m.mean_speed_mps - 0.5) < 1e-12);

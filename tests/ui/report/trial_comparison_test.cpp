@@ -37,6 +37,8 @@ class TrialComparisonTest : public QObject {
     in.push_back(SyntheticTrial(3, "custom", 50, 0, 0, 0.0));
     in.push_back(SyntheticTrial(1, "position", 50, 10, 20, 0.1));
     in.push_back(SyntheticTrial(2, "position", 50, 20, 10, 0.2));
+    // session 1 above the safety threshold for 5 samples at 50 Hz: 0.1 s; session 2 never
+    for (int i = 20; i < 25; ++i) in[2].samples[i].flags |= exo::kSampleForceAboveThreshold;
     exo::MetricsOptions options;
     const auto c = compareTrials(std::move(in), options);
     QCOMPARE(int(c.trials.size()), 4);
@@ -74,6 +76,8 @@ class TrialComparisonTest : public QObject {
     QVERIFY(std::abs(p.response_settle_s.mean - 0.15) < 1e-9);
     QVERIFY(std::abs(p.response_impulse_ns.mean - 4.86) < 1e-9);
     QVERIFY(std::abs(p.session_peak_force_n.mean - 40) < 1e-9);
+    QCOMPARE(p.session_above_threshold_s.n, 2);
+    QVERIFY(std::abs(p.session_above_threshold_s.mean - 0.05) < 1e-9);
     // DTW: whole session; the 0.6-3.5 s span is not covered by 1 s trials
     QVERIFY(c.dtw_window.has_value());
     QCOMPARE(p.dtw_rad[0].n, 2);

@@ -90,6 +90,9 @@ class LiveSessionScreenTest : public QObject {
     QVERIFY(child<QLabel>(live, "cyclesLabel")->text().startsWith(QStringLiteral("gait cycles")));
     QVERIFY(child<QLabel>(live, "balanceLamp")->text() != QStringLiteral("Balance: –"));
     QVERIFY(child<QPushButton>(live, "pauseButton")->text().contains(QStringLiteral("F8")));
+    // the time above the session's own threshold (no strap force acts in this session)
+    const QString perturbation = child<QLabel>(live, "perturbationLamp")->text();
+    QVERIFY2(perturbation.endsWith(QStringLiteral("0.0 s above 150 N")), qPrintable(perturbation));
 
     QSignalSpy stored(&live, &ui::LiveSessionScreen::sessionStored);
     QTest::mouseClick(child<QPushButton>(live, "stopButton"), Qt::LeftButton);

@@ -168,6 +168,7 @@ void LiveSessionScreen::attach(std::unique_ptr<LiveSession> session, const Sessi
   loop_ended_ = false;
   stored_id_ = 0;
   last_counted_time_ = -1;
+  above_threshold_s_ = 0;
   last_flags_ = 0;
   abnormal_count_ = corrected_count_ = perturbation_count_ = safety_count_ = 0;
   frame_times_ms_.clear();
@@ -349,6 +350,10 @@ void LiveSessionScreen::updateIndicators(const SessionSnapshot& snap, std::size_
     if (r.flags & kSampleCorrected) latest_corrected = r.time_s;
     if (r.flags & kSampleSafetyHold) latest_safety = r.time_s;
     if (r.time_s <= last_counted_time_) continue;
+    // a sample stands for the interval since the previous one (as in the session's metrics)
+    if ((r.flags & kSampleForceAboveThreshold) && last_counted_time_ >= 0) {
+      above_threshold_s_ += r.time_s - last_counted_time_;
+    }
     const uint32_t rise = r.flags & ~last_flags_;
     if (rise & kSampleAbnormal) ++abnormal_count_;
     if (rise & kSampleCorrected) ++corrected_count_;
@@ -371,7 +376,11 @@ void LiveSessionScreen::updateIndicators(const SessionSnapshot& snap, std::size_
   setLamp(abnormal_, s.time_s - latest_abnormal <= kFlagHoldS, QColor(0xe6, 0x51, 0x00));
   corrected_->setText(tr("Corrected command (%1)").arg(corrected_count_));
   setLamp(corrected_, s.time_s - latest_corrected <= kFlagHoldS, QColor(0x15, 0x65, 0xc0));
-  perturbation_->setText(tr("Perturbation (%1): |F| %2 N").arg(perturbation_count_).arg(s.force_n, 0, 'f', 0));
+  perturbation_->setText(tr("Perturbation (%1): |F| %2 N, %3 s above %4 N")
+                             .arg(perturbation_count_)
+                             .arg(s.force_n, 0, 'f', 0)
+                             .arg(above_threshold_s_, 0, 'f', 1)
+                             .arg(request_.plan.params.safety_threshold_n, 0, 'f', 0));
   setLamp(perturbation_, (s.flags & kSamplePerturbed) != 0, QColor(0x6a, 0x1b, 0x9a));
   safety_->setText(tr("Safety hold (%1)").arg(safety_count_));
   setLamp(safety_, s.time_s - latest_safety <= kFlagHoldS, QColor(0xb0, 0x00, 0x20));

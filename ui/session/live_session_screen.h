@@ -108,6 +108,7 @@ class LiveSessionScreen : public QWidget {
 
   // events counted as the samples arrive (rising edges)
   double last_counted_time_ = -1;
+  double above_threshold_s_ = 0;  ///< time with |F| above the session's threshold, s
   uint32_t last_flags_ = 0;
   int abnormal_count_ = 0, corrected_count_ = 0, perturbation_count_ = 0, safety_count_ = 0;
 

@@ -41,16 +41,19 @@ struct Pooled {
   std::array<double, 4> tracking{};
   int falls_with_b0 = 0;
   double b0_samples_upright = 0, samples_upright = 0;
-  // of the episodes that fell: the samples more than 1 s before the fall (walking, not falling)
+  // of the episodes that fell: the samples before kFallWindowS (walking, not falling)
   double b0_samples_before_fall = 0, samples_before_fall = 0;
 };
 
-// b = 0 in at least one sample of the last second before the fall (DESIGN.md "b must carry
-// information")
+// The window before a fall in which b must have been 0 (DESIGN.md "b must carry information"), s;
+// the samples before it are the walking before the fall.
+constexpr double kFallWindowS = 1.0;
+
+// b = 0 in at least one sample of the last kFallWindowS before the fall
 bool BZeroBeforeFall(const std::vector<Sample>& s) {
   if (s.empty()) return false;
   const double t_fall = s.back().time_s;
-  for (auto it = s.rbegin(); it != s.rend() && it->time_s >= t_fall - 1.0; ++it) {
+  for (auto it = s.rbegin(); it != s.rend() && it->time_s >= t_fall - kFallWindowS; ++it) {
     if (!it->balanced()) return true;
   }
   return false;
@@ -143,7 +146,7 @@ int Evaluate(const std::vector<std::string>& argv) {
       for (int k = 0; k < 4; ++k) p.tracking[k] += m.tracking_error_rad[k] * n;
       if (r.fell) {
         p.falls_with_b0 += BZeroBeforeFall(r.samples) ? 1 : 0;
-        const double walking_until_s = r.samples.empty() ? 0 : r.samples.back().time_s - 1.0;
+        const double walking_until_s = r.samples.empty() ? 0 : r.samples.back().time_s - kFallWindowS;
         for (const Sample& s : r.samples) {
           if (s.time_s >= walking_until_s) break;
           p.b0_samples_before_fall += s.balanced() ? 0 : 1;

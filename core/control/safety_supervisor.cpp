@@ -32,7 +32,7 @@ SafetyVerdict SafetySupervisor::Check(const RobotState& state, const BackendHeal
   v.force_above_threshold = state.force_n > limits_.force_threshold_n;
   if (state.force_n > limits_.force_hold_n) {
     decide(SafetyReaction::kHold, kSafetyForceLimit, "interaction force above the wearer's limit: holding");
-  } else if (state.force_n > limits_.force_threshold_n) {
+  } else if (v.force_above_threshold) {
     decide(SafetyReaction::kWarn, kSafetyForce, "interaction force above the safety threshold");
   }
   for (std::size_t e = 0; e < kExoJointCount; ++e) {

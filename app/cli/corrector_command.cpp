@@ -1,5 +1,6 @@
 // exobalance-cli corrector train --db FILE [--recognizer DIR] [--out DIR] [--pso-samples N]
 //   [--epochs N] [--lr RATE] [--batch N] [--seed N] [--split-seed N] [--test-fraction F]
+//   [--compliance-objective strap|network]
 // exobalance-cli corrector evaluate --db FILE [--recognizer DIR] [--model FILE] [--json]
 //
 // train: (1) the abnormal samples of the process database — the recognizer flags the BDMG's
@@ -7,6 +8,9 @@
 // (§4.1, Table 6) scored by the recognizer's networks, stored in the database (resumable: samples
 // already corrected are skipped, up to --pso-samples in all); (2) the corrector (§4.2, Table 7)
 // is trained on every stored correction, split by episode, and written to DIR/corrector.model.
+// --compliance-objective: where the PSO's R_s takes its force from (ComplianceObjective,
+// core/learn/command_correction.h; default strap). Corrections are stored per recognizer and
+// objective: a run with another objective optimises its samples again.
 // evaluate: on the held-out episodes, the corrector's error against the PSO targets and the
 // recognizer's scores of X, the PSO's Z and the corrector's Ẑ, and the single-sample latency.
 
@@ -61,10 +65,38 @@ std::vector<std::size_t> AbnormalIndices(const LoadedTransitions& data, const Re
   return out;
 }
 
-// The stored PSO corrections made with `rec` (CorrectionRecord::recognizer is its tag).
-std::vector<CorrectionRecord> CorrectionsOf(const ProcessDatabase& db, const Recognizer& rec) {
+// What scored a PSO correction: the recognizer's files and, unless it is the network (the
+// only objective before session 11), the compliance objective.
+std::string ScoringTag(const Recognizer& rec, ComplianceObjective objective) {
+  return objective == ComplianceObjective::kNetwork
+             ? rec.tag
+             : rec.tag + ", R_s " + ComplianceObjectiveName(objective);
+}
+
+// The least strap force over Ω: the loaded joint scanned over [min(X, Y), max(X, Y)] (the strap
+// force depends on that joint alone), N.
+double LeastStrapForceInOmega(const RecognizerInput& in) {
+  const auto j = static_cast<std::size_t>(in.force_leg);
+  const double lo = std::min(in.command[j], in.nearest[j]), hi = std::max(in.command[j], in.nearest[j]);
+  std::array<double, kExoJointCount> z = in.command;
+  double least = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 100; ++k) {
+    z[j] = lo + (hi - lo) * k / 100.0;
+    least = std::min(least, StrapForceAtCommand(in, z.data()));
+  }
+  return least;
+}
+
+ComplianceObjective ParseComplianceObjective(const std::string& name) {
+  if (name == "strap") return ComplianceObjective::kStrapModel;
+  if (name == "network") return ComplianceObjective::kNetwork;
+  throw UsageError("--compliance-objective must be strap or network, not '" + name + "'");
+}
+
+// The stored PSO corrections scored as `tag` says (CorrectionRecord::recognizer).
+std::vector<CorrectionRecord> CorrectionsOf(const ProcessDatabase& db, const std::string& tag) {
   std::vector<CorrectionRecord> out = db.LoadCorrections();
-  std::erase_if(out, [&](const CorrectionRecord& c) { return c.recognizer != rec.tag; });
+  std::erase_if(out, [&](const CorrectionRecord& c) { return c.recognizer != tag; });
   return out;
 }
 
@@ -77,6 +109,8 @@ int Train(const Args& args) {
   const std::string out = args.String("out", DefaultCorrectorDir());
   const int64_t pso_samples = args.Integer("pso-samples", 3000, 0, 1LL << 30);
   const uint64_t seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
+  const ComplianceObjective compliance_term =
+      ParseComplianceObjective(args.String("compliance-objective", "strap"));
   CorrectorTrainingOptions o;
   o.optimiser.epochs = static_cast<int>(args.Integer("epochs", 30, 1, 100000));
   o.optimiser.batch_size = static_cast<int>(args.Integer("batch", 128, 1, 1 << 20));
@@ -90,11 +124,12 @@ int Train(const Args& args) {
 
   ProcessDatabase db(db_path);
   const Recognizer rec = LoadRecognizer(rec_dir);
+  const std::string tag = ScoringTag(rec, compliance_term);
   const LoadedTransitions data = LoadAll(db, kBalanceSet | kComplianceSet);
   std::vector<std::size_t> candidates = AbnormalIndices(data, rec);
   // PSO results of another recognizer scored other networks: they do not count (a transition
   // optimised again gets its result replaced)
-  const std::vector<CorrectionRecord> corrections = CorrectionsOf(db, rec);
+  const std::vector<CorrectionRecord> corrections = CorrectionsOf(db, tag);
   std::unordered_set<int64_t> done;
   for (const CorrectionRecord& c : corrections) done.insert(c.transition_id);
   std::mt19937_64 rng(DeriveSeed({seed, 21}));
@@ -103,7 +138,7 @@ int Train(const Args& args) {
             << done.size() << " corrected already" << std::endl;
 
   // (1) PSO corrections, stored in batches so that an interrupted run keeps its work
-  CommandObjective objective(*rec.balance, *rec.compliance);
+  CommandObjective objective(*rec.balance, *rec.compliance, compliance_term);
   const PsoOptions pso;  // Table 6
   std::vector<CorrectionRecord> batch;
   int64_t stored = static_cast<int64_t>(done.size()), ran = 0, terminated = 0;
@@ -126,7 +161,7 @@ int Train(const Args& args) {
     r.evaluations = c.evaluations;
     r.terminated = c.terminated;
     r.seed = sample_seed;
-    r.recognizer = rec.tag;
+    r.recognizer = tag;
     batch.push_back(r);
     ++stored;
     ++ran;
@@ -152,7 +187,7 @@ int Train(const Args& args) {
   std::vector<std::array<double, kExoJointCount>> targets;
   std::vector<int64_t> keys;
   double stored_terminated = 0, stored_gain = 0;
-  for (const CorrectionRecord& c : CorrectionsOf(db, rec)) {
+  for (const CorrectionRecord& c : CorrectionsOf(db, tag)) {
     auto it = by_id.find(c.transition_id);
     if (it == by_id.end()) continue;
     samples.push_back(data.samples[it->second]);
@@ -165,7 +200,7 @@ int Train(const Args& args) {
   const nlohmann::json provenance = {
       {"code_version", CodeVersion()},
       {"database", fs::absolute(db_path).string()},
-      {"recognizer", rec.tag},
+      {"recognizer", tag},
       {"pso",
        {{"particles", pso.particles},
         {"inertia", pso.inertia},
@@ -174,7 +209,10 @@ int Train(const Args& args) {
         {"max_velocity_rad", pso.max_velocity},
         {"max_iterations", pso.max_iterations},
         {"termination_fitness", *pso.termination_value},
-        {"objective", "0.5 P(balanced) + 0.5 r_s(predicted force)"},
+        {"objective", compliance_term == ComplianceObjective::kNetwork
+                          ? "0.5 P(balanced) + 0.5 r_s(predicted force)"
+                          : "0.5 P(balanced) + 0.5 r_s(strap force at Z)"},
+        {"compliance_objective", ComplianceObjectiveName(compliance_term)},
         {"samples", set.size()},
         {"abnormal_candidates", candidates.size()},
         {"run_now", ran},
@@ -218,18 +256,25 @@ int Evaluate(const Args& args) {
   const nlohmann::json meta = nlohmann::json::parse(model->metadata());
   const double fraction = meta.at("split").at("test_fraction").get<double>();
   const uint64_t split_seed = meta.at("split").at("seed").get<uint64_t>();
+  // correctors before session 11 record no objective: theirs was the network
+  const ComplianceObjective compliance_term = ParseComplianceObjective(
+      meta.at("pso").value("compliance_objective", std::string("network")));
+  const std::string tag = ScoringTag(rec, compliance_term);
 
   ProcessDatabase db(db_path);
   const LoadedTransitions data = LoadAll(db, kBalanceSet | kComplianceSet);
   std::unordered_map<int64_t, std::size_t> by_id;
   for (std::size_t i = 0; i < data.rows.size(); ++i) by_id[data.rows[i].id] = i;
-  CommandObjective objective(*rec.balance, *rec.compliance);
+  CommandObjective objective(*rec.balance, *rec.compliance, compliance_term);
   AbnormalCommandCorrector corrector(model);
   AbnormalCommandRecognizer recognizer(rec.balance, rec.compliance);
   double mae = 0, identity = 0, f_x = 0, f_pso = 0, f_hat = 0;
-  int64_t n = 0, flagged_x = 0, flagged_hat = 0, flagged_pso = 0;
+  // samples with a force: §5.2's strap force at the command, and the least in Ω (the loaded
+  // joint at the end of its range nearest the wearer's aim)
+  double strap_x = 0, strap_pso = 0, strap_hat = 0, strap_least = 0;
+  int64_t n = 0, flagged_x = 0, flagged_hat = 0, flagged_pso = 0, loaded = 0;
   double forward_seconds = 0;
-  for (const CorrectionRecord& c : CorrectionsOf(db, rec)) {
+  for (const CorrectionRecord& c : CorrectionsOf(db, tag)) {
     auto it = by_id.find(c.transition_id);
     if (it == by_id.end() || !IsTestEpisode(data.keys[it->second], fraction, split_seed)) continue;
     const RecognizerInput& in = data.samples[it->second].input;
@@ -245,6 +290,13 @@ int Evaluate(const Args& args) {
     f_x += objective.Score(in, in.command).objective;
     f_pso += objective.Score(in, c.z).objective;
     f_hat += objective.Score(in, z_hat).objective;
+    if (in.force_leg != ForceLeg::kNone) {
+      strap_x += StrapForceAtCommand(in, in.command.data());
+      strap_pso += StrapForceAtCommand(in, c.z.data());
+      strap_hat += StrapForceAtCommand(in, z_hat.data());
+      strap_least += LeastStrapForceInOmega(in);
+      ++loaded;
+    }
     RecognizerInput moved = in;
     flagged_x += recognizer.Assess(moved).Abnormal() ? 1 : 0;
     moved.command = z_hat;
@@ -253,8 +305,14 @@ int Evaluate(const Args& args) {
     flagged_pso += recognizer.Assess(moved).Abnormal() ? 1 : 0;
     ++n;
   }
-  if (n == 0) throw std::runtime_error("no held-out PSO corrections in '" + db_path + "'");
+  if (n == 0) {
+    throw std::runtime_error("no held-out PSO corrections in '" + db_path + "' scored as the model's (" +
+                             tag + ")");
+  }
   const double dn = static_cast<double>(n);
+  const auto strap_mean = [&](double sum) {
+    return loaded > 0 ? nlohmann::json(sum / static_cast<double>(loaded)) : nlohmann::json();
+  };
   const nlohmann::json j = {
       {"test_samples", n},
       {"mae_rad", mae / (4 * dn)},
@@ -264,6 +322,13 @@ int Evaluate(const Args& args) {
        {{"bdmg", 100.0 * flagged_x / dn},
         {"pso", 100.0 * flagged_pso / dn},
         {"corrector", 100.0 * flagged_hat / dn}}},
+      {"compliance_objective", ComplianceObjectiveName(compliance_term)},
+      {"strap_force_at_command_n",
+       {{"samples", loaded},
+        {"bdmg", strap_mean(strap_x)},
+        {"pso", strap_mean(strap_pso)},
+        {"corrector", strap_mean(strap_hat)},
+        {"least_in_omega", strap_mean(strap_least)}}},
       {"corrector_forward_us", 1e6 * forward_seconds / dn}};
   if (args.Flag("json")) {
     std::cout << j.dump() << "\n";
@@ -288,7 +353,7 @@ int CorrectorCommand(const std::vector<std::string>& argv) {
   if (sub == "train") {
     return Train(Args(rest,
                       {"db", "recognizer", "out", "pso-samples", "epochs", "batch", "lr", "seed",
-                       "split-seed", "test-fraction"},
+                       "split-seed", "test-fraction", "compliance-objective"},
                       {}));
   }
   if (sub == "evaluate") return Evaluate(Args(rest, {"db", "recognizer", "model"}, {"json"}));

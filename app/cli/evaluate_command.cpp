@@ -1,6 +1,6 @@
 // exobalance-cli evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S]
 //   [--seed N] [--friction F] [--wearer W] [--protocol FILE] [--compliance-at S]
-//   [--compliance-phases N] [--assist A] [--yield-on-overload] [--json]
+//   [--compliance-phases N] [--assist A] [--bws SHARE] [--yield-on-overload] [--json]
 // --yield-on-overload: the optimal controller commands the loaded joint to the wearer's aim on a
 // predicted overload (OptimalGaitOptions::yield_on_overload; not the paper's method).
 // --protocol FILE: every episode runs under this perturbation protocol (protocol draws seeded by
@@ -10,6 +10,8 @@
 // walk is chaotic, and a small change flips a run between falling and not.
 // --assist A: the training assist at strength A (SimConfig::assist), to see how far a policy is
 // from walking alone; never part of a figure (default 0).
+// --bws SHARE: body-weight support, an upward force at the pelvis of SHARE × m g in every episode
+// (SimConfig::body_weight_support, [0, 0.5]; default 0), as in simulate and session run.
 // Deterministic controller, episodes from seeded random initial phases on flat ground, plus the
 // compliance check of §5.3 (resources/protocols/compliance_check.json: 40 N on the right thigh)
 // from phase 0 ("compliance"), and the same check from N evenly spaced start phases
@@ -97,7 +99,7 @@ nlohmann::json TimeJson(double t) { return t >= 0 ? nlohmann::json(t) : nlohmann
 
 int Evaluate(const std::vector<std::string>& argv) {
   const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer", "protocol",
-                   "compliance-at", "compliance-phases", "assist"},
+                   "compliance-at", "compliance-phases", "assist", "bws"},
                   {"json", "yield-on-overload"});
   const int episodes = static_cast<int>(args.Integer("episodes", 20, 1, 10000));
   const uint64_t seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
@@ -111,6 +113,7 @@ int Evaluate(const std::vector<std::string>& argv) {
   o.session.duration_s = args.Number("seconds", 20, 0.1, 3600);
   o.sim.friction = args.Number("friction", SimConfig{}.friction, 0.05, 3.0);
   o.sim.assist.strength = args.Number("assist", 0.0, 0.0, 1.0);
+  o.sim.body_weight_support = args.Number("bws", 0.0, 0.0, 0.5);
   o.keep_samples = true;
   o.yield_on_overload = args.Flag("yield-on-overload");
   const std::optional<std::string> protocol_file = args.Optional("protocol");

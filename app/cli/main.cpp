@@ -16,7 +16,7 @@ const char* kUsage =
     "usage: exobalance-cli <command> [options]\n"
     "  simulate --controller position|admittance|bdmg|optimal [--protocol FILE] [--seconds S] [--seed N]\n"
     "           [--friction F] [--frames DIR] [--json] [--model FILE] [--bws SHARE] [--yield-on-overload]\n"
-    "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--friction F] [--wearer auto|reference|bdmg] [--protocol FILE] [--compliance-at S] [--compliance-phases N] [--assist A] [--yield-on-overload] [--json]\n"
+    "  evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S] [--seed N] [--friction F] [--wearer auto|reference|bdmg] [--protocol FILE] [--compliance-at S] [--compliance-phases N] [--assist A] [--bws SHARE] [--yield-on-overload] [--json]\n"
     "  train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init MODEL] [--seed S] [--batch STEPS] [--workers W] [--assist-adaptive START] [--heading-limit RAD] [--min-speed MPS] [--balance-shaping SIGMA] [--friction-low F] [--exo-position-share P] [--interaction-max N] [--yield-shaping N] [--speed-limit RAD_S]\n"
     "  plot-training --out PNG STAGE_CSV...   (reward curves of the curriculum stages, Figure 2)\n"
     "  reference-dynamics [--hold arms,trunk,leg-frontal,root-rotation] [--samples N] [--contact-height M] [--mjcf FILE] [--clip FILE] [--json]   (the reference's own ZMP, no physics)\n"
@@ -27,7 +27,7 @@ const char* kUsage =
     "  export --db FILE --session N --format csv|json [--degrees] --out FILE\n"
     "  dataset collect --db FILE [--runs DIR --sources 1,2,3,4,eval --balance N,N,N,N,N --compliance N,N --seed N] | dataset summary --db FILE [--json]\n"
     "  recognizer train --db FILE [--out DIR --epochs N --lr R] | recognizer evaluate --db FILE [--models DIR --json]\n"
-    "  corrector train --db FILE [--recognizer DIR --out DIR --pso-samples N --epochs N] | corrector evaluate --db FILE [--json]\n";
+    "  corrector train --db FILE [--recognizer DIR --out DIR --pso-samples N --epochs N --compliance-objective strap|network] | corrector evaluate --db FILE [--json]\n";
 
 }  // namespace
 

@@ -24,6 +24,16 @@ std::array<double, 8> SegmentCentresFromAngles(const std::array<double, kJointCo
   return c;
 }
 
+double StrapForceAtCommand(const RecognizerInput& in, const double* command) noexcept {
+  if (in.force_leg == ForceLeg::kNone) return 0.0;
+  const auto s = static_cast<std::size_t>(in.force_leg);  // ForceLeg order = ExoJoint order
+  const double r = s < 2 ? kThighCentreRadiusM : kShankCentreRadiusM;
+  const double aim_x = in.segment_centre[2 * s] + in.force[0] / kStrapStiffnessNPerM;
+  const double aim_z = in.segment_centre[2 * s + 1] + in.force[2] / kStrapStiffnessNPerM;
+  const double dx = aim_x + r * std::sin(command[s]), dz = aim_z + r * std::cos(command[s]);
+  return kStrapStiffnessNPerM * std::sqrt(dx * dx + dz * dz);
+}
+
 void FillRecognizerInput(const RobotState& s, const std::array<double, kExoJointCount>& command,
                          const ReferenceGait& gait, RecognizerInput* out) noexcept {
   // same frame as the BDMG's observation (core/control/observation.cpp): relative to the

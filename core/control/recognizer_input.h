@@ -111,6 +111,13 @@ void FillRecognizerInput(const RobotState& state, const std::array<double, kExoJ
 /// Strap centres (x, z) of the four segments from the joint angles (file comment), ForceLeg order.
 std::array<double, 8> SegmentCentresFromAngles(const std::array<double, kJointCount>& q) noexcept;
 
+/// §5.2's strap force, N, if the loaded segment's joint stood at its entry of `command`
+/// (ExoJoint order, rad; a thigh moves with its hip, a shank with its knee): the wearer's aim
+/// is recovered from the measured force as p_aim = p + F / k (a lower bound of its distance
+/// while |F| is saturated at f_max), and the result is k |p_aim − p(command)|. 0 with no force.
+/// At the measured joint angle it is |F|. Any thread; never allocates, never throws.
+double StrapForceAtCommand(const RecognizerInput& in, const double* command) noexcept;
+
 /// Writes the spec-v2 feature vectors (kBalanceFeatureCount / kComplianceFeatureCount /
 /// kCorrectorFeatureCount floats). Never allocate.
 void BalanceFeatures(const RecognizerInput& in, float* out) noexcept;

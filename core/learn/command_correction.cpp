@@ -14,10 +14,16 @@ using Kind = SupervisedModel::Kind;
 
 }  // namespace
 
+const char* ComplianceObjectiveName(ComplianceObjective c) {
+  return c == ComplianceObjective::kNetwork ? "network" : "strap";
+}
+
 CommandObjective::CommandObjective(const SupervisedModel& balance,
-                                   const SupervisedModel& compliance)
+                                   const SupervisedModel& compliance,
+                                   ComplianceObjective compliance_term)
     : balance_(balance),
       compliance_(compliance),
+      compliance_term_(compliance_term),
       balance_net_(balance.network()),
       compliance_net_(compliance.network()) {
   if (balance.kind() != Kind::kBalance || compliance.kind() != Kind::kCompliance ||
@@ -45,12 +51,16 @@ void CommandObjective::Score(const RecognizerInput& input, const Eigen::MatrixXd
   balance_x_.middleRows(kBalanceCommandOffset, 4) = commands.cast<float>();
   compliance_x_.middleRows(kComplianceCommandOffset, 4) = commands.cast<float>();
   const Eigen::MatrixXf logits = balance_.PredictBatch(balance_x_, balance_net_);
-  const Eigen::MatrixXf force = compliance_.PredictBatch(compliance_x_, compliance_net_);
+  const bool network = compliance_term_ == ComplianceObjective::kNetwork;
+  Eigen::MatrixXf force;
+  if (network) force = compliance_.PredictBatch(compliance_x_, compliance_net_);
   if (r_b) r_b->resize(n);
   if (r_s) r_s->resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const double pb = 1.0 / (1.0 + std::exp(static_cast<double>(logits(0, i)) - logits(1, i)));
-    const double rs = ComplianceReward(std::max(0.0f, force(0, i)), input.force_f_max);
+    const double f = network ? std::max(0.0, static_cast<double>(force(0, i)))
+                             : StrapForceAtCommand(input, commands.col(i).data());
+    const double rs = ComplianceReward(f, input.force_f_max);
     objective[i] = 0.5 * pb + 0.5 * rs;
     if (r_b) (*r_b)[i] = pb;
     if (r_s) (*r_s)[i] = rs;

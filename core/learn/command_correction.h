@@ -6,9 +6,17 @@
 //
 // Objective (§4.1): f_z = 0.5 R_b + 0.5 R_s with
 //   R_b = P(balanced at the next step | M_B, Z)      (softmax of the balance network)
-//   R_s = r_s(f̂(M_S, Z), f_max of the loaded segment) (§2.2's compliance reward of the
-//         compliance network's predicted next-step force)
-// maximised by PSO (Table 6) until f_z ≥ 0.95 or 200 iterations.
+//   R_s = r_s(f_Z, f_max of the loaded segment)      (§2.2's compliance reward)
+// maximised by PSO (Table 6) until f_z ≥ 0.95 or 200 iterations. f_Z is, by ComplianceObjective:
+//   kStrapModel (default since session 11): §5.2's strap force with the loaded joint at Z
+//               (StrapForceAtCommand: the wearer's aim from the measured force);
+//   kNetwork:   the compliance network's predicted next-step force f̂(M_S, Z), the paper's
+//               "prediction network as the objective function".
+// Decision (session 11): the next-step prediction cannot tell Ω's corners apart. Within one
+// 20 ms step a position command hardly moves the strap (the network's accuracy is below
+// persistence's), so f̂ is about the force now wherever Z lies, and the PSO followed R_b alone.
+// The strap force at Z measures where the command leads the segment, from M_S alone
+// (models/corrector/MODEL_CARD.md has both objectives' results).
 // The corrector predicts Z − X (a residual: the identity correction is the zero output) and is
 // clamped to Ω at run time (core/control/optimal_gait_controller.h).
 
@@ -32,11 +40,18 @@ struct CommandScore {
   double r_s = 0;
 };
 
+/// Where R_s's force comes from (file comment).
+enum class ComplianceObjective { kStrapModel, kNetwork };
+
+/// Name in metadata and on the command line: "strap" / "network".
+const char* ComplianceObjectiveName(ComplianceObjective c);
+
 /// Scores candidate commands for one state with the recognizer's networks (batch forward).
 /// Holds copies of the networks (Mlp's batch pass keeps a cache): one thread per instance.
 class CommandObjective {
  public:
-  CommandObjective(const SupervisedModel& balance, const SupervisedModel& compliance);
+  CommandObjective(const SupervisedModel& balance, const SupervisedModel& compliance,
+                   ComplianceObjective compliance_term = ComplianceObjective::kStrapModel);
   /// Scores of the candidates `commands` (4 x N, ExoJoint order, rad) in state `input`
   /// (its X is ignored). Writes objectives to `objective` (N) and, if given, the terms.
   void Score(const RecognizerInput& input, const Eigen::MatrixXd& commands,
@@ -49,6 +64,7 @@ class CommandObjective {
  private:
   const SupervisedModel& balance_;
   const SupervisedModel& compliance_;
+  ComplianceObjective compliance_term_;
   Mlp balance_net_, compliance_net_;
   Eigen::MatrixXf balance_x_, compliance_x_;
 };

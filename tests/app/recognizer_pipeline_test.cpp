@@ -1,6 +1,7 @@
 // The recognizer and corrector commands as a user runs them, on a real process database:
 // dataset collect -> recognizer train / evaluate -> corrector train / evaluate, and PSO results
-// reused only by the recognizer that made them (a correction scores one recognizer's networks).
+// reused only by the recognizer and compliance objective that made them (a correction scores one
+// recognizer's networks under one objective).
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QTemporaryDir>
@@ -71,6 +72,29 @@ class RecognizerPipelineTest : public QObject {
                                 "--model", dir_.filePath("cor-rec2/corrector.model"), "--json"});
     QVERIFY2(eval.code == 0, qPrintable(Describe(eval)));
     QVERIFY2(Json(eval)["test_samples"].toInt() > 0, qPrintable(eval.out));
+    QCOMPARE(Json(eval)["compliance_objective"].toString(), QString("strap"));
+    const QJsonObject strap = Json(eval)["strap_force_at_command_n"].toObject();
+    for (const char* k : {"samples", "bdmg", "pso", "corrector", "least_in_omega"}) QVERIFY2(strap.contains(k), k);
+  }
+
+  void correctionsAreKeptPerComplianceObjective() {
+    // rec1's strap-objective results (previous test) do not count for the network objective
+    const CliResult network =
+        Cli({"corrector", "train", "--db", db_, "--recognizer", dir_.filePath("rec1"), "--out",
+             dir_.filePath("cor-net"), "--pso-samples", "20", "--epochs", "2", "--seed", "1",
+             "--compliance-objective", "network"});
+    QVERIFY2(network.code == 0, qPrintable(Describe(network)));
+    QVERIFY2(network.err.contains(", 0 corrected already"), qPrintable(network.err));
+    // evaluate reads the objective from the model and scores with it
+    const CliResult eval = Cli({"corrector", "evaluate", "--db", db_, "--recognizer", dir_.filePath("rec1"),
+                                "--model", dir_.filePath("cor-net/corrector.model"), "--json"});
+    QVERIFY2(eval.code == 0, qPrintable(Describe(eval)));
+    QCOMPARE(Json(eval)["compliance_objective"].toString(), QString("network"));
+    QCOMPARE(Json(eval)["test_samples"].toInt() > 0, true);
+    const CliResult bad = Cli({"corrector", "train", "--db", db_, "--recognizer", dir_.filePath("rec1"),
+                               "--compliance-objective", "magic"});
+    QCOMPARE(bad.code, 2);
+    QVERIFY2(bad.err.contains("--compliance-objective") && bad.err.contains("magic"), qPrintable(bad.err));
   }
 
  private:

@@ -1,6 +1,7 @@
 // Tests of core/learn/command_correction.h: the PSO correction of §4.1 searches only the box
 // between X and Y, finds the optimum of a known objective, keeps X when nothing beats it, and
-// the corrector's data set holds Z - X.
+// the corrector's data set holds Z - X; the strap-model R_s (StrapForceAtCommand) against values
+// computed by hand, and the PSO under it moving the loaded joint towards the wearer's aim.
 
 #include "core/learn/command_correction.h"
 
@@ -42,6 +43,18 @@ RecognizerInput Input() {
   return in;
 }
 
+// The right thigh measured at hip angle `theta`, pushed by the wearer towards hip angle `aim`
+// (both on the strap arc, so |F| = k · chord = k · 2 r sin(|theta − aim| / 2)).
+RecognizerInput ThighPushedTowards(double theta, double aim) {
+  RecognizerInput in = Input();
+  const double r = kThighCentreRadiusM, k = kStrapStiffnessNPerM;
+  in.segment_centre[0] = -r * std::sin(theta);
+  in.segment_centre[1] = -r * std::cos(theta);
+  in.force = {k * (-r * std::sin(aim) - in.segment_centre[0]), 0,
+              k * (-r * std::cos(aim) - in.segment_centre[1])};
+  return in;
+}
+
 }  // namespace
 
 class CommandCorrectionTest : public QObject {
@@ -51,7 +64,7 @@ class CommandCorrectionTest : public QObject {
   void scoresAreTheObjectiveOfSection41() {
     const SupervisedModel b = BalanceRising(0, 0.0f);   // P(balanced) = 0.5 everywhere
     const SupervisedModel c = ComplianceConstant(150);  // r_s = (150/300)^3 = 0.125
-    CommandObjective f(b, c);
+    CommandObjective f(b, c, ComplianceObjective::kNetwork);
     const CommandScore s = f.Score(Input(), Input().command);
     QVERIFY(std::abs(s.r_b - 0.5) < 1e-6);
     QVERIFY(std::abs(s.r_s - 0.125) < 1e-6);
@@ -62,7 +75,7 @@ class CommandCorrectionTest : public QObject {
     // P(balanced) rises with the right knee's command: the optimum is its upper bound max(X, Y)
     const SupervisedModel b = BalanceRising(2, 8.0f);
     const SupervisedModel c = ComplianceConstant(0);
-    CommandObjective f(b, c);
+    CommandObjective f(b, c, ComplianceObjective::kNetwork);
     const RecognizerInput in = Input();
     PsoOptions o;
     o.termination_value.reset();
@@ -84,16 +97,50 @@ class CommandCorrectionTest : public QObject {
     // P(balanced) falls with the right hip's command: the best is min(X, Y) = Y there
     const SupervisedModel b = BalanceRising(0, -8.0f);
     const SupervisedModel c = ComplianceConstant(0);
-    CommandObjective f(b, c);
+    CommandObjective f(b, c, ComplianceObjective::kNetwork);
     const CorrectionOutcome r = OptimizeCommand(f, Input(), PsoOptions{}, 5);
     QVERIFY2(std::abs(r.z[0] - (-0.1)) < 1e-3, qPrintable(QString::number(r.z[0])));
     QVERIFY(r.best.objective > r.original.objective);
   }
 
+  void strapForceAtACommandIsSection52sLaw() {
+    const RecognizerInput in = ThighPushedTowards(0.3, 0.1);
+    const double k = kStrapStiffnessNPerM, r = kThighCentreRadiusM;
+    const double at_theta = std::hypot(in.force[0], in.force[2]);
+    QVERIFY(std::abs(at_theta - k * 2 * r * std::sin(0.1)) < 1e-9);  // 191.7 N
+    double command[4] = {0.3, 0, 0, 0};
+    QVERIFY(std::abs(StrapForceAtCommand(in, command) - at_theta) < 1e-9);  // where it is: |F|
+    command[0] = 0.2;  // half-way to the aim
+    QVERIFY(std::abs(StrapForceAtCommand(in, command) - k * 2 * r * std::sin(0.05)) < 1e-9);
+    command[0] = 0.1;  // at the aim
+    QVERIFY(StrapForceAtCommand(in, command) < 1e-9);
+    command[0] = 0.5;  // away from it
+    QVERIFY(std::abs(StrapForceAtCommand(in, command) - k * 2 * r * std::sin(0.2)) < 1e-9);
+    RecognizerInput none = in;
+    none.force_leg = ForceLeg::kNone;
+    QCOMPARE(StrapForceAtCommand(none, command), 0.0);
+  }
+
+  void strapObjectiveMovesTheLoadedJointTowardsTheAim() {
+    // X hip 0.2 (Input), Y hip -0.1; the wearer wants hip -0.3: the best point of Ω for the
+    // strap is Y's end. P(balanced) is flat, so only R_s decides.
+    const RecognizerInput in = ThighPushedTowards(0.2, -0.3);
+    const SupervisedModel b = BalanceRising(0, 0.0f);
+    const SupervisedModel c = ComplianceConstant(0);  // the network would see no force at all
+    CommandObjective strap(b, c);
+    const CorrectionOutcome r = OptimizeCommand(strap, in, PsoOptions{}, 2);
+    QVERIFY2(std::abs(r.z[0] - (-0.1)) < 1e-3, qPrintable(QString::number(r.z[0])));
+    QVERIFY(r.best.r_s > r.original.r_s);
+    // the network objective with its constant prediction has no reason to move
+    CommandObjective network(b, c, ComplianceObjective::kNetwork);
+    QCOMPARE(network.Score(in, {-0.1, -0.4, 0.9, 0.1}).objective,
+             network.Score(in, in.command).objective);
+  }
+
   void terminatesEarlyWhenGoodEnough() {
     const SupervisedModel b = BalanceRising(2, 8.0f);  // P(balanced) ≈ 1 for knee commands > 0.4
     const SupervisedModel c = ComplianceConstant(0);
-    CommandObjective f(b, c);
+    CommandObjective f(b, c, ComplianceObjective::kNetwork);
     const CorrectionOutcome r = OptimizeCommand(f, Input(), PsoOptions{}, 1);
     QVERIFY(r.terminated);
     QVERIFY(r.iterations < 200);

@@ -9,8 +9,9 @@
 // balance_threshold 0 leaves the balance check out (app/wiring does so for a balance network no
 // better than its majority class, and Note() tells the session record).
 // An abnormal command is replaced by the corrector's Z (a network forward of M_B, M_S, X, Y,
-// distilled from the offline PSO of §4.1), clamped to §4.1's search box Ω between X and the
-// reference's extreme point Y. Flags: kControlAbnormal on every flagged tick, kControlCorrected
+// distilled from the offline PSO of §4.1), which lies in §4.1's search box Ω between X and the
+// reference's extreme point Y: the network gives, per joint, the share of the way from X to Y
+// (session 11; before, Z − X, which it learnt in the wrong direction where Y − X changes sign). Flags: kControlAbnormal on every flagged tick, kControlCorrected
 // when Z replaced X (the session runner turns both into events).
 // Fallbacks: non-finite BDMG output → kHold; non-finite recognizer output → no flag, the BDMG
 // command stands; non-finite corrector output → kControlAbnormal only, the BDMG command stands.
@@ -63,8 +64,8 @@ class AbnormalCommandCorrector {
  public:
   /// Throws std::invalid_argument if the model is null, of the wrong kind or shape.
   explicit AbnormalCommandCorrector(std::shared_ptr<const SupervisedModel> corrector);
-  /// Writes Z = X + net(features), clamped to [min(X, Y), max(X, Y)] per joint, to `z`.
-  /// Returns false (z untouched) if the network output is not finite.
+  /// Writes Z = X + s (Y − X) per joint to `z`, s = net(features) clamped to [0, 1], so Z lies
+  /// in Ω. Returns false (z untouched) if the network output is not finite.
   bool Correct(const RecognizerInput& input, std::array<double, kExoJointCount>* z) noexcept;
 
  private:

@@ -20,6 +20,8 @@ std::string_view SupervisedModel::KindName(Kind kind) {
       return "balance";
     case Kind::kCompliance:
       return "compliance";
+    case Kind::kCorrectorResidual:
+      return "corrector of Z - X (before session 11: retrain with corrector train)";
     case Kind::kCorrector:
       return "corrector";
   }
@@ -82,7 +84,7 @@ SupervisedModel SupervisedModel::Load(const std::string& path, const Expectation
   BinaryReader in(payload, FileContext(kKind, path));
   const uint32_t kind = in.U32();
   if (kind != static_cast<uint32_t>(expectations.kind)) {
-    const bool known = kind >= 1 && kind <= 3;
+    const bool known = kind >= 1 && kind <= 4;
     in.Fail("kind mismatch (file " +
             (known ? std::string(KindName(static_cast<Kind>(kind))) : std::to_string(kind)) +
             ", expected " + std::string(KindName(expectations.kind)) + ")");

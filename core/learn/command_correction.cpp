@@ -118,8 +118,9 @@ CorrectorDataset MakeCorrectorDataset(std::span<const ProcessSample> samples,
     const auto i = static_cast<std::size_t>(k);
     CorrectorFeatures(samples[i].input, d.features.col(k).data());
     for (std::size_t e = 0; e < kExoJointCount; ++e) {
-      d.targets(static_cast<Eigen::Index>(e), k) =
-          static_cast<float>(z[i][e] - samples[i].input.command[e]);
+      const double x = samples[i].input.command[e], y = samples[i].input.nearest[e];
+      const double share = std::abs(y - x) < kNarrowBoxRad ? 0.0 : std::clamp((z[i][e] - x) / (y - x), 0.0, 1.0);
+      d.targets(static_cast<Eigen::Index>(e), k) = static_cast<float>(share);
     }
     d.episode_keys.push_back(keys[i]);
   }
@@ -156,16 +157,18 @@ CorrectorTrainingResult TrainCorrector(const CorrectorDataset& data,
   SupervisedReport report = TrainSupervised(net, train_x, train_t, SupervisedLoss::kMeanAbsolute,
                                             o.optimiser, validation.empty() ? nullptr : &val_x,
                                             validation.empty() ? nullptr : &val_t, progress);
-  const Eigen::MatrixXf test_x = normalizer.Normalize(SelectColumns(data.features, split.test));
+  const Eigen::MatrixXf test_raw = SelectColumns(data.features, split.test);
   const Eigen::MatrixXf test_t = SelectColumns(data.targets, split.test);
-  const Eigen::MatrixXf predicted = PredictInChunks(net, test_x);
+  const Eigen::MatrixXf predicted = PredictInChunks(net, normalizer.Normalize(test_raw)).cwiseMax(0.0f).cwiseMin(1.0f);
+  // shares to radians: |Y − X| per joint (X and Y are the last 8 features)
+  const Eigen::MatrixXf box = (test_raw.bottomRows(4) - test_raw.middleRows(kCorrectorFeatureCount - 8, 4)).cwiseAbs();
   const double denom = static_cast<double>(test_t.size());
   CorrectorTrainingResult r{
       SupervisedModel(Kind::kCorrector, kRecognizerSpecVersion, std::move(net),
                       std::move(normalizer), Eigen::VectorXf::Ones(4)),
       std::move(report),
-      (predicted - test_t).cwiseAbs().sum() / denom,
-      test_t.cwiseAbs().sum() / denom,
+      (predicted - test_t).cwiseAbs().cwiseProduct(box).sum() / denom,
+      test_t.cwiseProduct(box).sum() / denom,
       static_cast<int64_t>(train.size()),
       static_cast<int64_t>(validation.size()),
       static_cast<int64_t>(split.test.size())};
@@ -175,7 +178,7 @@ CorrectorTrainingResult TrainCorrector(const CorrectorDataset& data,
   meta["feature_spec_version"] = kRecognizerSpecVersion;
   meta["hidden"] = o.hidden;
   meta["activation"] = "relu";
-  meta["output"] = "Z - X, rad (clamped to the box between X and Y at run time)";
+  meta["output"] = "share of the way from X to Y per joint, (Z - X) / (Y - X) (clamped to [0, 1] at run time)";
   meta["loss"] = "L1 (mean over the batch of the sum over the 4 joints)";
   meta["optimiser"] = {{"name", "adam"},
                        {"learning_rate", o.optimiser.learning_rate},

@@ -17,8 +17,11 @@
 // persistence's), so f̂ is about the force now wherever Z lies, and the PSO followed R_b alone.
 // The strap force at Z measures where the command leads the segment, from M_S alone
 // (models/corrector/MODEL_CARD.md has both objectives' results).
-// The corrector predicts Z − X (a residual: the identity correction is the zero output) and is
-// clamped to Ω at run time (core/control/optimal_gait_controller.h).
+// The corrector predicts, per joint, the share of the way from X to Y at which the PSO's Z lies
+// (0 = X, the identity correction, 1 = Y; Kind::kCorrector, clamped to [0, 1] at run time).
+// Decision (session 11): before, it predicted Z − X. The PSO's Z for a loaded thigh is often Y's
+// end of Ω, and Y − X changes sign with the swing: the residual network put Ẑ at X in the
+// states of Experiment 2, where the PSO went to Y (models/corrector/MODEL_CARD.md).
 
 #include <array>
 #include <cstdint>
@@ -84,7 +87,12 @@ struct CorrectionOutcome {
 CorrectionOutcome OptimizeCommand(CommandObjective& objective, const RecognizerInput& input,
                                   PsoOptions options, uint64_t seed);
 
-/// The corrector's data: features (58 x N, raw), targets Z − X (4 x N), episode keys.
+/// Joints whose box Ω is narrower than this get the target share 0 (X): any share is the same
+/// command there, and the PSO's share of a tiny box is noise, rad.
+inline constexpr double kNarrowBoxRad = 0.005;
+
+/// The corrector's data: features (62 x N, raw), targets the share (Z − X) / (Y − X) in [0, 1]
+/// (0 where the box is narrower than kNarrowBoxRad) (4 x N), episode keys.
 struct CorrectorDataset {
   Eigen::MatrixXf features;
   Eigen::MatrixXf targets;

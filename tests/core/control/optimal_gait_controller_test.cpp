@@ -159,9 +159,9 @@ class OptimalGaitControllerTest : public QObject {
   }
 
   void flaggedImbalanceIsCorrectedInsideTheBox() {
-    // the corrector pushes every joint by +0.05 rad, then Z is clamped to [min(X,Y), max(X,Y)]
+    // the corrector puts every joint 40 % of the way from X to Y
     OptimalGaitController c(Policy(), Gait(), Balance(false), Compliance(0),
-                            Corrector({0.05f, 0.05f, 0.05f, 0.05f}));
+                            Corrector({0.4f, 0.4f, 0.4f, 0.4f}));
     Tick tick;
     JointTargets t;
     uint32_t flags = 0;
@@ -176,18 +176,18 @@ class OptimalGaitControllerTest : public QObject {
       const std::size_t j = kExoJointIndex[e];
       const double x = in.command[e], y = in.nearest[e];
       QCOMPARE(x, bdmg.q[j]);
-      const double expected = std::clamp(x + 0.05, std::min(x, y), std::max(x, y));
-      QVERIFY(std::abs(t.q[j] - expected) < 1e-6);
+      const double share = 0.4f;  // the network's float output
+      QVERIFY(std::abs(t.q[j] - (x + share * (y - x))) < 1e-9);
+      QVERIFY(t.q[j] >= std::min(x, y) && t.q[j] <= std::max(x, y));
       // the velocity target lies as far between the BDMG's and Y's as Z between X and Y
-      const double alpha = (t.q[j] - x) / (y - x);
-      const double qd = bdmg.qd[j] + alpha * (in.nearest_qd[e] - bdmg.qd[j]);
+      const double qd = bdmg.qd[j] + share * (in.nearest_qd[e] - bdmg.qd[j]);
       QVERIFY2(std::abs(t.qd[j] - qd) < 1e-9, qPrintable(QString::number(t.qd[j])));
       moved_velocity += std::abs(t.qd[j] - bdmg.qd[j]) > 1e-3 ? 1 : 0;
     }
     QVERIFY(moved_velocity > 0);  // the check above compared something
   }
 
-  void hugeCorrectionEndsOnTheBoxFace() {
+  void shareOutsideZeroToOneEndsOnTheBoxFace() {
     OptimalGaitController c(Policy(), Gait(), Balance(false), Compliance(0),
                             Corrector({100.f, -100.f, 100.f, -100.f}));
     Tick tick;
@@ -198,7 +198,7 @@ class OptimalGaitControllerTest : public QObject {
     const JointTargets bdmg = BdmgTargets(Policy(), tick);
     for (std::size_t e = 0; e < kExoJointCount; ++e) {
       const double x = in.command[e], y = in.nearest[e];
-      const double face = e % 2 == 0 ? std::max(x, y) : std::min(x, y);
+      const double face = e % 2 == 0 ? y : x;  // shares clamped to 1 and 0
       QCOMPARE(t.q[kExoJointIndex[e]], face);
       // on Y's face the reference's velocity, on X's the BDMG's
       const double qd = face == y ? in.nearest_qd[e] : bdmg.qd[kExoJointIndex[e]];
@@ -324,6 +324,10 @@ class OptimalGaitControllerTest : public QObject {
     QVERIFY_THROWS_EXCEPTION(
         std::invalid_argument,
         OptimalGaitController(Policy(), Gait(), Balance(true), Compliance(0), nullptr));
+    // a corrector of Z − X, as written before session 11
+    auto residual = ConstantModel(Kind::kCorrectorResidual, kCorrectorFeatureCount, {0, 0, 0, 0});
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument,
+                             OptimalGaitController(Policy(), Gait(), Balance(true), Compliance(0), residual));
     // a balance network of the wrong width
     auto narrow = ConstantModel(Kind::kBalance, 12, {0, 1});
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument,

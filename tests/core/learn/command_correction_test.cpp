@@ -1,6 +1,6 @@
 // Tests of core/learn/command_correction.h: the PSO correction of §4.1 searches only the box
 // between X and Y, finds the optimum of a known objective, keeps X when nothing beats it, and
-// the corrector's data set holds Z - X; the strap-model R_s (StrapForceAtCommand) against values
+// the corrector's data set holds the share of the way from X to Y; the strap-model R_s (StrapForceAtCommand) against values
 // computed by hand, and the PSO under it moving the loaded joint towards the wearer's aim.
 
 #include "core/learn/command_correction.h"
@@ -147,19 +147,26 @@ class CommandCorrectionTest : public QObject {
     QVERIFY(r.best.objective >= 0.95);
   }
 
-  void correctorDatasetHoldsResiduals() {
+  void correctorDatasetHoldsSharesOfTheWayToY() {
+    // Input(): X = (0.2, -0.4, 0.9, 0.1), Y = (-0.1, -0.2, 0.3, 0.1)
     std::vector<ProcessSample> samples(2);
     samples[0].input = Input();
     samples[1].input = Input();
     samples[1].input.command[1] = -0.3;
+    samples[1].input.command[2] = 0.302;  // a box narrower than kNarrowBoxRad
     const std::vector<std::array<double, kExoJointCount>> z = {{0.0, -0.3, 0.5, 0.1},
-                                                               {0.1, -0.25, 0.9, 0.1}};
+                                                               {-0.1, -0.25, 0.301, 0.1}};
     const std::vector<int64_t> keys = {7, 8};
     const CorrectorDataset d = MakeCorrectorDataset(samples, z, keys);
     QCOMPARE(d.features.rows(), Eigen::Index{kCorrectorFeatureCount});
     QCOMPARE(d.targets.rows(), Eigen::Index{4});
-    QVERIFY(std::abs(d.targets(0, 0) - (0.0f - 0.2f)) < 1e-6);
-    QVERIFY(std::abs(d.targets(1, 1) - (-0.25f + 0.3f)) < 1e-6);
+    QVERIFY(std::abs(d.targets(0, 0) - 2.0f / 3.0f) < 1e-6);  // (0 - 0.2) / (-0.1 - 0.2)
+    QVERIFY(std::abs(d.targets(1, 0) - 0.5f) < 1e-6);         // (-0.3 + 0.4) / (-0.2 + 0.4)
+    QVERIFY(std::abs(d.targets(2, 0) - 2.0f / 3.0f) < 1e-6);  // (0.5 - 0.9) / (0.3 - 0.9)
+    QCOMPARE(d.targets(3, 0), 0.0f);                          // X = Y
+    QCOMPARE(d.targets(0, 1), 1.0f);                          // Z = Y
+    QVERIFY(std::abs(d.targets(1, 1) - 0.5f) < 1e-6);         // (-0.25 + 0.3) / (-0.2 + 0.3)
+    QCOMPARE(d.targets(2, 1), 0.0f);                          // narrow box
     QCOMPARE(d.episode_keys, keys);
   }
 };

@@ -77,7 +77,8 @@ std::string ScoringTag(const Recognizer& rec, ComplianceObjective objective) {
 // force depends on that joint alone), N.
 double LeastStrapForceInOmega(const RecognizerInput& in) {
   const auto j = static_cast<std::size_t>(in.force_leg);
-  const double lo = std::min(in.command[j], in.nearest[j]), hi = std::max(in.command[j], in.nearest[j]);
+  const double lo = std::min(in.command[j], in.nearest[j]);
+  const double hi = std::max(in.command[j], in.nearest[j]);
   std::array<double, kExoJointCount> z = in.command;
   double least = std::numeric_limits<double>::infinity();
   for (int k = 0; k <= 100; ++k) {
@@ -306,8 +307,8 @@ int Evaluate(const Args& args) {
     ++n;
   }
   if (n == 0) {
-    throw std::runtime_error("no held-out PSO corrections in '" + db_path + "' scored as the model's (" +
-                             tag + ")");
+    throw std::runtime_error("no held-out PSO corrections in '" + db_path +
+                             "' scored as the model's (" + tag + ")");
   }
   const double dn = static_cast<double>(n);
   const auto strap_mean = [&](double sum) {

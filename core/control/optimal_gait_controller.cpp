@@ -105,7 +105,8 @@ bool AbnormalCommandCorrector::Correct(const RecognizerInput& input,
   if (!delta.allFinite()) return false;
   for (std::size_t e = 0; e < kExoJointCount; ++e) {
     const double x = input.command[e], y = input.nearest[e];
-    const double share = std::clamp(static_cast<double>(delta[static_cast<Eigen::Index>(e)]), 0.0, 1.0);
+    const double share =
+        std::clamp(static_cast<double>(delta[static_cast<Eigen::Index>(e)]), 0.0, 1.0);
     (*z)[e] = x + share * (y - x);
   }
   return true;

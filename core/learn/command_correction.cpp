@@ -119,7 +119,8 @@ CorrectorDataset MakeCorrectorDataset(std::span<const ProcessSample> samples,
     CorrectorFeatures(samples[i].input, d.features.col(k).data());
     for (std::size_t e = 0; e < kExoJointCount; ++e) {
       const double x = samples[i].input.command[e], y = samples[i].input.nearest[e];
-      const double share = std::abs(y - x) < kNarrowBoxRad ? 0.0 : std::clamp((z[i][e] - x) / (y - x), 0.0, 1.0);
+      const double share =
+          std::abs(y - x) < kNarrowBoxRad ? 0.0 : std::clamp((z[i][e] - x) / (y - x), 0.0, 1.0);
       d.targets(static_cast<Eigen::Index>(e), k) = static_cast<float>(share);
     }
     d.episode_keys.push_back(keys[i]);
@@ -159,9 +160,11 @@ CorrectorTrainingResult TrainCorrector(const CorrectorDataset& data,
                                             validation.empty() ? nullptr : &val_t, progress);
   const Eigen::MatrixXf test_raw = SelectColumns(data.features, split.test);
   const Eigen::MatrixXf test_t = SelectColumns(data.targets, split.test);
-  const Eigen::MatrixXf predicted = PredictInChunks(net, normalizer.Normalize(test_raw)).cwiseMax(0.0f).cwiseMin(1.0f);
+  const Eigen::MatrixXf predicted =
+      PredictInChunks(net, normalizer.Normalize(test_raw)).cwiseMax(0.0f).cwiseMin(1.0f);
   // shares to radians: |Y − X| per joint (X and Y are the last 8 features)
-  const Eigen::MatrixXf box = (test_raw.bottomRows(4) - test_raw.middleRows(kCorrectorFeatureCount - 8, 4)).cwiseAbs();
+  const Eigen::MatrixXf box =
+      (test_raw.bottomRows(4) - test_raw.middleRows(kCorrectorFeatureCount - 8, 4)).cwiseAbs();
   const double denom = static_cast<double>(test_t.size());
   CorrectorTrainingResult r{
       SupervisedModel(Kind::kCorrector, kRecognizerSpecVersion, std::move(net),
@@ -178,7 +181,8 @@ CorrectorTrainingResult TrainCorrector(const CorrectorDataset& data,
   meta["feature_spec_version"] = kRecognizerSpecVersion;
   meta["hidden"] = o.hidden;
   meta["activation"] = "relu";
-  meta["output"] = "share of the way from X to Y per joint, (Z - X) / (Y - X) (clamped to [0, 1] at run time)";
+  meta["output"] =
+      "share of the way from X to Y per joint, (Z - X) / (Y - X) (clamped to [0, 1] at run time)";
   meta["loss"] = "L1 (mean over the batch of the sum over the 4 joints)";
   meta["optimiser"] = {{"name", "adam"},
                        {"learning_rate", o.optimiser.learning_rate},

@@ -76,8 +76,9 @@ class CliTest : public QObject {
         << QStringList{"--compliance-phases", "0"};
     QTest::newRow("assist above 1") << QStringList{"evaluate", "--controller", "position", "--assist", "2"}
                                     << QStringList{"--assist", "2"};
-    QTest::newRow("evaluate: bws above 0.5") << QStringList{"evaluate", "--controller", "position", "--bws", "0.6"}
-                                             << QStringList{"--bws", "0.6"};
+    QTest::newRow("evaluate: bws above 0.5")
+        << QStringList{"evaluate", "--controller", "position", "--bws", "0.6"}
+        << QStringList{"--bws", "0.6"};
     QTest::newRow("unknown joint group")
         << QStringList{"reference-dynamics", "--hold", "arms,legs"} << QStringList{"--hold", "legs"};
     QTest::newRow("missing clip") << QStringList{"reference-dynamics", "--clip", "/nonexistent/clip.txt"}

@@ -74,7 +74,9 @@ class RecognizerPipelineTest : public QObject {
     QVERIFY2(Json(eval)["test_samples"].toInt() > 0, qPrintable(eval.out));
     QCOMPARE(Json(eval)["compliance_objective"].toString(), QString("strap"));
     const QJsonObject strap = Json(eval)["strap_force_at_command_n"].toObject();
-    for (const char* k : {"samples", "bdmg", "pso", "corrector", "least_in_omega"}) QVERIFY2(strap.contains(k), k);
+    for (const char* k : {"samples", "bdmg", "pso", "corrector", "least_in_omega"}) {
+      QVERIFY2(strap.contains(k), k);
+    }
   }
 
   void correctionsAreKeptPerComplianceObjective() {
@@ -94,7 +96,8 @@ class RecognizerPipelineTest : public QObject {
     const CliResult bad = Cli({"corrector", "train", "--db", db_, "--recognizer", dir_.filePath("rec1"),
                                "--compliance-objective", "magic"});
     QCOMPARE(bad.code, 2);
-    QVERIFY2(bad.err.contains("--compliance-objective") && bad.err.contains("magic"), qPrintable(bad.err));
+    QVERIFY2(bad.err.contains("--compliance-objective") && bad.err.contains("magic"),
+             qPrintable(bad.err));
   }
 
  private:

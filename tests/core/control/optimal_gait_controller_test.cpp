@@ -326,8 +326,9 @@ class OptimalGaitControllerTest : public QObject {
         OptimalGaitController(Policy(), Gait(), Balance(true), Compliance(0), nullptr));
     // a corrector of Z − X, as written before session 11
     auto residual = ConstantModel(Kind::kCorrectorResidual, kCorrectorFeatureCount, {0, 0, 0, 0});
-    QVERIFY_THROWS_EXCEPTION(std::invalid_argument,
-                             OptimalGaitController(Policy(), Gait(), Balance(true), Compliance(0), residual));
+    QVERIFY_THROWS_EXCEPTION(
+        std::invalid_argument,
+        OptimalGaitController(Policy(), Gait(), Balance(true), Compliance(0), residual));
     // a balance network of the wrong width
     auto narrow = ConstantModel(Kind::kBalance, 12, {0, 1});
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument,

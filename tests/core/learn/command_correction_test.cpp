@@ -1,7 +1,8 @@
 // Tests of core/learn/command_correction.h: the PSO correction of §4.1 searches only the box
 // between X and Y, finds the optimum of a known objective, keeps X when nothing beats it, and
-// the corrector's data set holds the share of the way from X to Y; the strap-model R_s (StrapForceAtCommand) against values
-// computed by hand, and the PSO under it moving the loaded joint towards the wearer's aim.
+// the corrector's data set holds the share of the way from X to Y; the strap-model R_s
+// (StrapForceAtCommand) against values computed by hand, and the PSO under it moving the
+// loaded joint towards the wearer's aim.
 
 #include "core/learn/command_correction.h"
 

@@ -12,6 +12,17 @@ namespace {
 
 using Kind = SupervisedModel::Kind;
 
+// One state's feature vector (`fill` writes it) repeated for every candidate command, with the
+// candidates' commands in rows [offset, offset + 4).
+template <typename Fill>
+void CandidateBatch(Fill fill, int features, int offset, const Eigen::MatrixXd& commands,
+                    Eigen::MatrixXf* x) {
+  x->resize(features, commands.cols());
+  fill(x->col(0).data());
+  for (Eigen::Index i = 1; i < commands.cols(); ++i) x->col(i) = x->col(0);
+  x->middleRows(offset, 4) = commands.cast<float>();
+}
+
 }  // namespace
 
 const char* ComplianceObjectiveName(ComplianceObjective c) {
@@ -40,20 +51,17 @@ void CommandObjective::Score(const RecognizerInput& input, const Eigen::MatrixXd
                              Eigen::Ref<Eigen::VectorXd> objective, Eigen::VectorXd* r_b,
                              Eigen::VectorXd* r_s) {
   const Eigen::Index n = commands.cols();
-  balance_x_.resize(kBalanceFeatureCount, n);
-  compliance_x_.resize(kComplianceFeatureCount, n);
-  BalanceFeatures(input, balance_x_.col(0).data());
-  ComplianceFeatures(input, compliance_x_.col(0).data());
-  for (Eigen::Index i = 1; i < n; ++i) {
-    balance_x_.col(i) = balance_x_.col(0);
-    compliance_x_.col(i) = compliance_x_.col(0);
-  }
-  balance_x_.middleRows(kBalanceCommandOffset, 4) = commands.cast<float>();
-  compliance_x_.middleRows(kComplianceCommandOffset, 4) = commands.cast<float>();
+  CandidateBatch([&](float* out) { BalanceFeatures(input, out); }, kBalanceFeatureCount,
+                 kBalanceCommandOffset, commands, &balance_x_);
   const Eigen::MatrixXf logits = balance_.PredictBatch(balance_x_, balance_net_);
+  // the strap objective needs no compliance network: neither its inputs nor its pass
   const bool network = compliance_term_ == ComplianceObjective::kNetwork;
   Eigen::MatrixXf force;
-  if (network) force = compliance_.PredictBatch(compliance_x_, compliance_net_);
+  if (network) {
+    CandidateBatch([&](float* out) { ComplianceFeatures(input, out); }, kComplianceFeatureCount,
+                   kComplianceCommandOffset, commands, &compliance_x_);
+    force = compliance_.PredictBatch(compliance_x_, compliance_net_);
+  }
   if (r_b) r_b->resize(n);
   if (r_s) r_s->resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {

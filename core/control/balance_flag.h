@@ -1,8 +1,8 @@
 #pragma once
 // The balance flag b of paper §2.1, shared by both backends (MuJoCo and the CAN bus).
 //
-// Decision (session 6; DESIGN.md "b must carry information. Whatever it is built on"): b is
-// one-step capturability of the linear inverted pendulum (Koolen et al. 2012), not "the
+// Decision (docs/decisions/balance-flag.md; "b must carry information", docs/architecture.md):
+// b is one-step capturability of the linear inverted pendulum (Koolen et al. 2012), not "the
 // cart-table ZMP inside the support polygon". The walk of this model and of its reference clip
 // keeps the cart-table ZMP outside the loaded soles most of the time (models/bdmg/MODEL_CARD.md,
 // "b and the ZMP figure"), so a ZMP-based b was 0 in 98.8 % of steady walking and told nothing.

@@ -17,8 +17,8 @@
 //   [97, 100)  world up vector in the pelvis frame (orientation)
 //   [100, 102) ZMP - pelvis, heading frame x, y, m                         (p_m)
 //   [102, 104) support-polygon centre - pelvis, heading frame, m          (p_u)
-//   [104]      ZMP inside the support polygon, debounced (1, 0). The paper's b; since session 6
-//              b itself is capturability (core/control/balance_flag.h). The element keeps its
+//   [104]      ZMP inside the support polygon, debounced (1, 0). The paper's b; b itself is
+//              now capturability (core/control/balance_flag.h). The element keeps its
 //              meaning so that spec-v3 policies run unchanged                (b)
 //   [105]      f_x / 100 N                                                 (f_x)
 //   [106, 110) force-bearing segment one-hot (right thigh, left thigh, right shank, left shank)
@@ -44,9 +44,8 @@
 // inputs. v2 model files are refused by the spec check.
 // v4 appends the signed strap force. Decision (the paper's S_r has the scalar f_x only): with
 // |F| and the segment alone a policy cannot tell a push forward from a push back, so it cannot
-// learn which way to yield (session 8: the shipped v3 stage-4 policy ended the 40 N compliance
-// check no sooner than the stage-3 one, trial by trial, over 32 start phases; the times were
-// those of the gait carrying the thigh to the aim). F / k is the offset to the wearer's aim.
+// learn which way to yield (docs/decisions/observation-spec.md). F / k is the offset to the
+// wearer's aim.
 // v3 model files still load: they are widened (PolicyModel::WithExtraObservations, zero
 // weights on the new inputs) and act exactly as before.
 

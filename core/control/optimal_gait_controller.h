@@ -11,13 +11,13 @@
 // An abnormal command is replaced by the corrector's Z (a network forward of M_B, M_S, X, Y,
 // distilled from the offline PSO of §4.1), which lies in §4.1's search box Ω between X and the
 // reference's extreme point Y: the network gives, per joint, the share of the way from X to Y
-// (session 11; before, Z − X, which it learnt in the wrong direction where Y − X changes sign).
+// (docs/decisions/command-corrector.md).
 // Flags: kControlAbnormal on every flagged tick, kControlCorrected when Z replaced X (the
 // session runner turns both into events).
 // Fallbacks: non-finite BDMG output → kHold; non-finite recognizer output → no flag, the BDMG
 // command stands; non-finite corrector output → kControlAbnormal only, the BDMG command stands.
 // A corrected joint's velocity target lies as far between the BDMG's and the reference's at Y
-// as Z lies between X and Y (session 10; before, it stayed the BDMG's).
+// as Z lies between X and Y.
 
 #include <array>
 #include <memory>

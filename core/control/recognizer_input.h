@@ -14,7 +14,7 @@
 //        balanced       b_t, the balance flag now (1, 0)                                    (v2)
 //        hull_points    number of vertices of the support polygon's convex hull
 //        q              all 30 joint angles, rad (model order, core/gait/joints.h)
-//        Decision (v2, session 6): b is one-step capturability of the XCoM
+//        Decision (v2; docs/decisions/balance-flag.md): b is one-step capturability of the XCoM
 //        (core/control/balance_flag.h), which depends on the CoM's velocity, and it is
 //        debounced, so b_{t+1} depends on b_t. The paper's M_B (ZMP, centre, hull points, joint
 //        angles) holds neither, so v1's balance network could not see what its label is made

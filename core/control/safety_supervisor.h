@@ -12,17 +12,13 @@
 //   control-loop overruns in a row ................ stop
 //   backend health: heartbeat lost, EMCY, bus error  stop
 // An event is due at the onset of each condition (SafetyVerdict::onset), not on every tick: when
-// it is this tick's verdict after event_quiet_ticks without it. Decision (session 9): before,
-// any change of the tick's code was an onset, and a BDMG whose commands the rate limit clamps
-// every few ticks wrote 182 "rate-limited" events in a 20 s session, 9 a second.
-// "warn" records the event and leaves the command as it is. Decision (session 9): the safety
-// threshold warns and does not hold. In the paper, 180 N is where the corrector takes over
-// (Experiment 2: the BDMG went above 180 N and the corrected command kept the force within
-// 205 N), and a hold there took that over from the controller. Measured with the session-4
-// BDMG: with a hold at 180 N the BDMG and the optimal controller fell in 23 and 25 of 32
-// Experiment-2 episodes, without it in 10 and 8, because freezing the exo joints in the middle
-// of a step stops the walk while the wearer's strap force stays; and in 13 of the 32 compliance
-// trials the held thigh never reached the wearer's aim (models/bdmg/MODEL_CARD.md).
+// it is this tick's verdict after event_quiet_ticks without it.
+// "warn" records the event and leaves the command as it is. Decision: the safety threshold warns
+// and does not hold. In the paper, 180 N is where the corrector takes over (Experiment 2: the
+// BDMG went above 180 N and the corrected command kept the force within 205 N), and a hold
+// there takes that over from the controller; freezing the exo joints in the middle of a step
+// stops the walk while the wearer's strap force stays. Why both, and what was measured:
+// docs/decisions/safety-supervisor.md.
 
 #include <array>
 #include <cstdint>

@@ -33,7 +33,7 @@ class SupervisedModel {
   enum class Kind : uint32_t {
     kBalance = 1,     ///< 2 logits: [imbalance (g = 0), balance (g = 1)] at the next step
     kCompliance = 2,  ///< 1 output: |F| at the next step, N (after the output scale)
-    /// Retired (written before session 11, no longer loaded): 4 outputs Z − X, rad.
+    /// Retired (no longer loaded; docs/decisions/command-corrector.md): 4 outputs Z − X, rad.
     kCorrectorResidual = 3,
     /// 4 outputs: how far the corrected command Z lies from the BDMG command X towards the
     /// reference's extreme point Y, per joint (0 = X, 1 = Y; clamped to [0, 1] at run time).

@@ -8,20 +8,20 @@
 //   R_b = P(balanced at the next step | M_B, Z)      (softmax of the balance network)
 //   R_s = r_s(f_Z, f_max of the loaded segment)      (§2.2's compliance reward)
 // maximised by PSO (Table 6) until f_z ≥ 0.95 or 200 iterations. f_Z is, by ComplianceObjective:
-//   kStrapModel (default since session 11): §5.2's strap force with the loaded joint at Z
+//   kStrapModel (the default): §5.2's strap force with the loaded joint at Z
 //               (StrapForceAtCommand: the wearer's aim from the measured force);
 //   kNetwork:   the compliance network's predicted next-step force f̂(M_S, Z), the paper's
 //               "prediction network as the objective function".
-// Decision (session 11): the next-step prediction cannot tell Ω's corners apart. Within one
-// 20 ms step a position command hardly moves the strap (the network's accuracy is below
-// persistence's), so f̂ is about the force now wherever Z lies, and the PSO followed R_b alone.
+// Decision (docs/decisions/command-corrector.md): the next-step prediction cannot tell Ω's
+// corners apart. Within one 20 ms step a position command hardly moves the strap (the network's
+// accuracy is below persistence's), so f̂ is about the force now wherever Z lies, and the PSO
+// followed R_b alone.
 // The strap force at Z measures where the command leads the segment, from M_S alone
 // (models/corrector/MODEL_CARD.md has both objectives' results).
 // The corrector predicts, per joint, the share of the way from X to Y at which the PSO's Z lies
 // (0 = X, the identity correction, 1 = Y; Kind::kCorrector, clamped to [0, 1] at run time).
-// Decision (session 11): before, it predicted Z − X. The PSO's Z for a loaded thigh is often Y's
-// end of Ω, and Y − X changes sign with the swing: the residual network put Ẑ at X in the
-// states of Experiment 2, where the PSO went to Y (models/corrector/MODEL_CARD.md).
+// Decision: not Z − X, because the PSO's Z for a loaded thigh is often Y's end of Ω and Y − X
+// changes sign with the swing (docs/decisions/command-corrector.md).
 
 #include <array>
 #include <cstdint>

@@ -17,15 +17,17 @@ enum class ForceLeg : int8_t { kNone = -1, kRightThigh = 0, kLeftThigh = 1, kRig
 /// Bit flags of a sample.
 enum SampleFlags : uint32_t {
   kSampleBalanced = 1u << 0,      ///< b = 1: capturable in one step (core/control/balance_flag.h;
-                                  ///< records before session 6 hold the ZMP-based b here)
+                                  ///< older records hold the ZMP-based b here:
+                                  ///< docs/decisions/balance-flag.md)
   kSampleAbnormal = 1u << 1,      ///< recognizer flagged the controller's command
   kSampleCorrected = 1u << 2,     ///< the corrector replaced the command
   kSamplePerturbed = 1u << 3,     ///< a perturbation force acted during this tick
   kSampleFallen = 1u << 4,        ///< fall detected (DESIGN.md "Fall")
   kSampleSafetyHold = 1u << 5,    ///< the safety supervisor overrode the command
   kSampleZmpInside = 1u << 6,     ///< cart-table ZMP inside the support polygon (debounced)
-  kSampleForceAboveThreshold = 1u << 7,  ///< |F| above the session's safety threshold (sessions
-                                         ///< from session 10 on; older records never set it)
+  /// |F| above the session's safety threshold (older records never set it:
+  /// docs/decisions/safety-supervisor.md)
+  kSampleForceAboveThreshold = 1u << 7,
 };
 
 /// One tick. Positions are world frame (m) unless stated; angles rad, model convention

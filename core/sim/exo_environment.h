@@ -1,6 +1,6 @@
 #pragma once
-// The BDMG's training environment (paper §2): ExoSimulation + observation/action spec v1 +
-// the rewards of §2.2 weighted per curriculum stage.
+// The BDMG's training environment (paper §2): ExoSimulation + the observation/action spec of
+// core/control/observation.h + the rewards of §2.2 weighted per curriculum stage.
 
 #include <functional>
 #include <memory>
@@ -50,8 +50,8 @@ struct ExoEnvironmentConfig {
   /// course_filter_s (the pelvis swings ±0.4 rad within a step); they start at the reset's yaw
   /// and at the reference's speed. Not in the paper: its r_f is 0.4 % of the return, too weak
   /// to hold a heading (an unlimited policy walks in curves), and its progress reward r_b
-  /// needed b = 1, which the walk rarely had while b was ZMP-based (before session 6; model
-  /// card), so a stage-4 policy learned to step in place under the interaction forces.
+  /// needed b = 1, which the walk rarely had while b was ZMP-based (docs/decisions/
+  /// balance-flag.md), so a stage-4 policy learned to step in place under the interaction forces.
   double heading_limit_rad = 0;  ///< end beyond ±this heading about +x, rad; 0 = off
   double min_speed_mps = 0;      ///< end below this walking speed along +x, m/s; 0 = off
   double course_filter_s = 1.0;  ///< time constant of the walking heading and speed, s
@@ -75,8 +75,8 @@ struct ExoEnvironmentConfig {
   /// grows, so over one interaction it sums to (F at the start - F at the end) / this, and to
   /// F_start / this when the leg reaches the wearer's aim. A timed-out interaction pays
   /// nothing for its drop to 0. Not in the paper: its r_s pays for the force's size only, flat
-  /// at 1 below f_min and nearly flat near f_max, and two stage-4 runs on spec v4 (session 8)
-  /// did not learn to use the force's direction (model card).
+  /// at 1 below f_min and nearly flat near f_max, and two stage-4 runs on spec v4 did not learn
+  /// to use the force's direction (docs/decisions/observation-spec.md, model card).
   double yield_shaping_n = 0;
   /// Training only: the episode ends, as a fall does, when an exo joint's measured speed is
   /// above this after a control step, rad/s; 0 = off. A session's safety supervisor stops at

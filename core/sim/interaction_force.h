@@ -46,12 +46,11 @@ struct InteractionForceConfig {
 /// project's convention), x_aim = x + F_x / k, z_aim = -sqrt(r^2 - x_aim^2); afterwards
 /// F = k (p_aim - p). Decision (the paper is silent): the interaction ends when |F| < f_min, when
 /// the segment centre has reached or passed the aim along x (the wearer got where they wanted;
-/// session 7: sampled per control step, a swinging thigh passed through the aim between two
-/// steps, and the strap then pulled it back with up to f_max for the rest of timeout_s), or
-/// after timeout_s. Decision (the paper is silent): |F| saturates at the segment's f_max. The
-/// strap law alone lets the force grow with the gait, since the aim stays fixed in the parent
-/// frame while the walk moves the segment: a shank started at 65 N reached 500 N within 0.1 s
-/// (k = 4000 N/m times a 0.12 m swing), 8x the knee's f_max. The wearer's push is bounded by
+/// docs/decisions/interaction-force.md), or after timeout_s. Decision (the paper is silent): |F|
+/// saturates at the segment's f_max. The strap law alone lets the force grow with the gait,
+/// since the aim stays fixed in the parent frame while the walk moves the segment: a shank
+/// started at 65 N reached 500 N within 0.1 s (k = 4000 N/m times a 0.12 m swing), 8x the knee's
+/// f_max. The wearer's push is bounded by
 /// what the paper takes as the joint's interaction-force limit (300 N hip, 65 N knee); r_s is 0
 /// there. One instance per simulation; no allocation.
 class InteractionForceModel {

@@ -32,8 +32,8 @@ class ShippedModelTest : public QObject {
     QVERIFY(note.has_value());
     QCOMPARE(QString::fromStdString(*note),
              QStringLiteral("balance check off: held-out accuracy 99.00%, majority class 99.00%"));
-    // the shipped networks are not (models/recognizer: 97.05 % against a majority of 76.23 %
-    // for balance, 93.40 % against 53.70 % for compliance): both checks are on
+    // the shipped networks are not (models/recognizer/MODEL_CARD.md: balance 96.05 % against a
+    // majority class of 77.21 %, compliance 95.54 %): both checks are on
     const app::ControllerSet set = app::MakeControllers("optimal", std::nullopt);
     QVERIFY2(std::string(set.controller->Note()).find("check off") == std::string::npos,
              std::string(set.controller->Note()).c_str());

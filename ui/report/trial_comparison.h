@@ -68,7 +68,7 @@ struct ControllerSummary {
   std::array<Stat, kExoJointCount> dtw_span_rad;        ///< over the span (covering trials only)
   Stat session_peak_force_n;  ///< max |F| of each trial, N
   /// time of each trial with |F| above the session's safety threshold, s (kSampleForceAboveThreshold;
-  /// 0 for sessions recorded before session 10, which had no such flag)
+  /// 0 for older sessions, which had no such flag: docs/decisions/safety-supervisor.md)
   Stat session_above_threshold_s;
   /// Force response over every perturbation episode of the controller's trials (pooled, n =
   /// episodes): peak |F| (N), time from the start until |F| < threshold (s, settled episodes

@@ -23,11 +23,15 @@ struct RobotState {
   Eigen::Vector3d pelvis_gyro = Eigen::Vector3d::Zero();   ///< rad/s, pelvis frame
   Eigen::Matrix3d pelvis_rot = Eigen::Matrix3d::Identity();  ///< pelvis to world
   Eigen::Vector2d zmp = Eigen::Vector2d::Zero();   ///< cart-table ZMP
-  Eigen::Vector2d cop = Eigen::Vector2d::Zero();   ///< centre of pressure
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero();   ///< centre of pressure of the sole cells
+                                                   ///< (insoles; the model's sole cells)
   Eigen::Vector2d xcom = Eigen::Vector2d::Zero();  ///< extrapolated CoM c + ċ/ω0 (Hof 2005)
   ConvexPolygon support;                           ///< support polygon
   Eigen::Vector2d support_centre = Eigen::Vector2d::Zero();
-  double zmp_support_scale = 0;                    ///< see ConvexPolygon::SupportScale
+  double zmp_support_scale = 0;                    ///< cart-table ZMP in `support`, see
+                                                   ///< ConvexPolygon::SupportScale
+  double cop_support_scale = 0;  ///< Table 11: the CoP in the loaded soles' domain
+                                 ///< (core/geometry/sole_support.h), <= k/100 inside k %
   double zmp_margin_m = 0;                         ///< + inside
   double xcom_margin_m = 0;                        ///< + inside
   bool zmp_inside = false;                         ///< ZMP inside the polygon (debounced)

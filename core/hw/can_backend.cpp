@@ -339,6 +339,7 @@ void CanBackend::FillBalance(const JointActuals& a, const SensorActuals& sensors
   s->support = sup.support;
   s->support_centre = sup.centre;
   s->zmp_support_scale = sup.support.SupportScale(s->zmp, sup.centre);
+  s->cop_support_scale = sup.sole.cop_scale;  // Table 11 (core/geometry/sole_support.h)
   s->zmp_margin_m = sup.support.SignedDistance(s->zmp);
   const double omega0 = std::sqrt(9.81 / std::max(0.3, pelvis_z_));
   const Eigen::Vector2d xcom(pelvis_x_ + pelvis_vx_ / omega0, 0);

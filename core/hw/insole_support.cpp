@@ -34,18 +34,18 @@ InsoleSupport EstimateInsoleSupport(const InsoleLayout& layout, const SensorActu
   InsoleSupport out;
   std::array<Eigen::Vector2d, 2 * kMaxInsoleCells> loaded;
   std::size_t n = 0;
-  double total = 0;
-  Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+  SolePair soles;
   for (std::size_t foot = 0; foot < 2; ++foot) {
     if (!layout.present[foot] || !readings.insole_valid[foot]) {
       continue;
     }
+    soles[foot].count = static_cast<std::size_t>(layout.cells[foot]);
     for (int c = 0; c < layout.cells[foot]; ++c) {
       const double p = std::max(0.0, readings.insole[foot].pressure_kpa[c]);
       const Eigen::Vector2d at = heel_xy[foot] + layout.position[foot][c];
+      soles[foot].position[c] = at;
+      soles[foot].load[c] = p;
       out.foot_load_kpa[foot] += p;
-      total += p;
-      moment += p * at;
       if (p > load_threshold_kpa) {
         loaded[n++] = at;
       }
@@ -53,9 +53,8 @@ InsoleSupport EstimateInsoleSupport(const InsoleLayout& layout, const SensorActu
   }
   out.loaded_cells = static_cast<int>(n);
   out.loaded = n > 0;
-  if (total > 0) {
-    out.cop = moment / total;
-  }
+  out.sole = EstimateSoleSupport(soles, load_threshold_kpa);
+  out.cop = out.sole.cop;
   out.support = ConvexPolygon::Hull(loaded.data(), n);
   out.centre = out.support.Centroid();
   return out;

@@ -5,7 +5,9 @@
 // placed by a sagittal leg model from the measured hip and knee angles, flat on the ground and
 // pointing forward, in a ground frame that follows the pelvis (x forward, y left, origin under
 // the pelvis at x = pelvis_x from leg odometry). DESIGN.md "ZMP": which point each number is:
-//  - CoP: pressure-weighted mean of all insole cells (what insoles measure).
+//  - CoP: pressure-weighted mean of all insole cells (what insoles measure); with the support
+//    domain of the loaded soles it is Table 11's measure (core/geometry/sole_support.h, the
+//    same function as the simulation's sole cells).
 //  - ZMP: the CoP stands in (the cart-table ZMP needs the centre-of-mass acceleration, i.e. an
 //    IMU). With ground contact only, the CoP cannot leave the support polygon, so b built on
 //    it reads 1 whenever a foot is loaded: on this bus b carries no balance information.
@@ -16,6 +18,7 @@
 #include <array>
 
 #include "core/geometry/convex_polygon.h"
+#include "core/geometry/sole_support.h"
 #include "core/hw/canopen_master.h"
 #include "core/hw/drive_config.h"
 #include "core/metrics/sample.h"
@@ -45,9 +48,12 @@ struct InsoleLayout {
   static InsoleLayout FromConfig(const HwConfig& config);
 };
 
+static_assert(kMaxInsoleCells <= kMaxSoleCells, "an insole's cells are a sole's cells");
+
 /// Centre of pressure and support polygon of one instant.
 struct InsoleSupport {
-  Eigen::Vector2d cop = Eigen::Vector2d::Zero();     ///< ground frame, m
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero();     ///< ground frame, m; (0, 0) when unloaded
+  SoleSupport sole;  ///< Table 11: CoP in the loaded insoles' outlines (sole.cop is `cop`)
   ConvexPolygon support;                             ///< hull of the loaded cells
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< support polygon centroid
   std::array<double, 2> foot_load_kpa{};             ///< sum of cell pressures [right, left]
@@ -56,7 +62,9 @@ struct InsoleSupport {
 };
 
 /// CoP over all cells of the valid insoles; support polygon over the cells above
-/// `load_threshold_kpa`. `heel_xy` is the ground-frame position of each foot's insole origin.
+/// `load_threshold_kpa`; Table 11's domain over the outlines (all cells) of the insoles that carry
+/// at least kSoleLoadShare of the load, once both carry `load_threshold_kpa` in all.
+/// `heel_xy` is the ground-frame position of each foot's insole origin.
 InsoleSupport EstimateInsoleSupport(const InsoleLayout& layout, const SensorActuals& readings,
                                     const std::array<Eigen::Vector2d, 2>& heel_xy,
                                     double load_threshold_kpa);

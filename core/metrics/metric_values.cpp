@@ -27,6 +27,10 @@ std::vector<MetricValue> ToMetricValues(const SessionMetrics& m) {
   for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
     add("support_pct_" + std::to_string(kSupportLevels[k]), m.support_pct[k], "%");
   }
+  for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
+    add("cart_table_support_pct_" + std::to_string(kSupportLevels[k]), m.cart_table_support_pct[k],
+        "%");
+  }
   for (std::size_t j = 0; j < kExoJointCount; ++j) {
     add(joint("tracking_error_", j), m.tracking_error_rad[j], "rad");
   }

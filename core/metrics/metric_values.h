@@ -11,7 +11,8 @@ namespace exo {
 /// Flattens `m` into rows with stable names (<joint> is a kExoJointKeys entry: right_hip,
 /// left_hip, right_knee, left_knee; <k> a kSupportLevels entry; <i> the 1-based episode index):
 ///
-///   samples [count], duration [s], support_pct_<k> [%], tracking_error_<joint> [rad],
+///   samples [count], duration [s], support_pct_<k> [%] (Table 11: the CoP of the sole
+///   pressure), cart_table_support_pct_<k> [%] (the cart-table ZMP), tracking_error_<joint> [rad],
 ///   dtw_<joint> [rad], dtw_band [samples, -1 = full DTW], dtw_samples [count],
 ///   dtw_span_t0, dtw_span_t1 [s], dtw_span_samples [count], dtw_span_band [samples, -1 = full],
 ///   dtw_span_<joint> [rad], time_in_imbalance [s], imbalance_pct [% of duration], falls,

@@ -78,8 +78,11 @@ MetricsAccumulator::PushStatus MetricsAccumulator::Push(const Sample& s) noexcep
   }
   for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
     // NaN and +inf (no support) fail the comparison: outside
-    if (s.zmp_support_scale <= kSupportLevels[k] / 100.0) {
+    if (s.cop_support_scale <= kSupportLevels[k] / 100.0) {
       ++support_count_[k];
+    }
+    if (s.zmp_support_scale <= kSupportLevels[k] / 100.0) {
+      ++cart_table_support_count_[k];
     }
   }
   for (std::size_t j = 0; j < kExoJointCount; ++j) {
@@ -150,6 +153,7 @@ SessionMetrics MetricsAccumulator::Finish() const {
   m.duration_s = last_time_ - first_time_;
   for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
     m.support_pct[k] = 100.0 * static_cast<double>(support_count_[k]) / n;
+    m.cart_table_support_pct[k] = 100.0 * static_cast<double>(cart_table_support_count_[k]) / n;
   }
   for (std::size_t j = 0; j < kExoJointCount; ++j) {
     m.tracking_error_rad[j] = abs_error_sum_[j] / n;

@@ -61,6 +61,7 @@ class MetricsAccumulator {
   double last_phase_ = 0;
   uint32_t last_flags_ = 0;
   std::array<std::size_t, kSupportLevels.size()> support_count_{};
+  std::array<std::size_t, kSupportLevels.size()> cart_table_support_count_{};
   std::array<double, kExoJointCount> abs_error_sum_{};
   double imbalance_s_ = 0;
   int falls_ = 0;

@@ -39,9 +39,14 @@ struct Sample {
   std::array<double, kExoJointCount> q_ref{};     ///< reference (physiological) angles
   std::array<double, kExoJointCount> command{};   ///< commanded target angles sent to drives
   std::array<double, 2> zmp{};                    ///< cart-table ZMP (x, y)
-  std::array<double, 2> cop{};                    ///< centre of pressure from contacts (x, y)
+  std::array<double, 2> cop{};  ///< centre of pressure of the sole cells (x, y): Table 11's
+                                ///< point (records before schema 4: of the ground contacts)
   std::array<double, 2> support_centre{};         ///< support polygon centroid (x, y)
-  double zmp_support_scale = 0;  ///< gauge of the ZMP in the polygon: <= k/100 inside k %
+  double zmp_support_scale = 0;  ///< gauge of the cart-table ZMP in the polygon: <= k/100
+                                 ///< inside k %
+  double cop_support_scale = 0;  ///< Table 11: gauge of the CoP in the loaded soles' domain
+                                 ///< (core/geometry/sole_support.h); NaN in records before
+                                 ///< schema 4, +inf without a loaded sole
   double zmp_margin_m = 0;       ///< signed distance ZMP to polygon edge, + inside
   double xcom_margin_m = 0;      ///< margin of stability of the XCoM, + inside
   int support_points = 0;        ///< loaded contact points in the hull

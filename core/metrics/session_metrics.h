@@ -12,8 +12,8 @@
 
 namespace exo {
 
-/// Table 11's support-domain levels k (%): a sample is inside the k % domain when
-/// Sample::zmp_support_scale <= k / 100.
+/// Table 11's support-domain levels k (%): a sample's CoP is inside the k % domain when
+/// Sample::cop_support_scale <= k / 100 (its cart-table ZMP: Sample::zmp_support_scale).
 inline constexpr std::array<int, 5> kSupportLevels = {20, 40, 60, 80, 100};
 
 /// A closed interval of session time, s.
@@ -54,9 +54,13 @@ struct DtwSummary {
 struct SessionMetrics {
   std::size_t samples = 0;
   double duration_s = 0;  ///< last time_s - first time_s
-  /// Share (%) of samples whose ZMP lies in the k % support domain, k = kSupportLevels[i]
-  /// (samples without support, scale +inf or NaN, count as outside).
+  /// Table 11: share (%) of samples whose CoP of the sole pressure lies in the k % domain of
+  /// the loaded soles, k = kSupportLevels[i] (Sample::cop_support_scale; samples without
+  /// support, scale +inf or NaN, count as outside).
   std::array<double, kSupportLevels.size()> support_pct{};
+  /// The same shares for the cart-table ZMP in the loaded contacts' polygon
+  /// (Sample::zmp_support_scale): a balance channel, not Table 11.
+  std::array<double, kSupportLevels.size()> cart_table_support_pct{};
   /// Mean |q - q_ref| per exo joint, rad (DESIGN.md "Tracking error").
   std::array<double, kExoJointCount> tracking_error_rad{};
   DtwSummary dtw;                    ///< whole session (samples kept, see series_dropped)

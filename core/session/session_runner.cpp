@@ -180,6 +180,7 @@ bool SessionRunner::Tick() {
   s.support_centre = {state_.support_centre.x(), state_.support_centre.y()};
   s.zmp_support_scale = state_.zmp_support_scale;
   s.zmp_margin_m = state_.zmp_margin_m;
+  s.cop_support_scale = state_.cop_support_scale;
   s.xcom_margin_m = state_.xcom_margin_m;
   s.support_points = static_cast<int>(state_.support.size());
   s.pelvis_x_m = state_.pelvis_pos.x();

@@ -9,7 +9,21 @@ BalanceEstimator::BalanceEstimator(const mjModel* m, BalanceConfig config)
     : config_(config),
       total_mass_(mj_getTotalmass(const_cast<mjModel*>(m))),
       zmp_inside_(config.debounce_ticks),
-      balanced_(config.debounce_ticks) {}
+      balanced_(config.debounce_ticks) {
+  has_sole_cells_ = true;
+  for (std::size_t f = 0; f < kSoleCellSites.size(); ++f) {
+    for (std::size_t c = 0; c < kSoleCellSites[f].size(); ++c) {
+      const int site = mj_name2id(m, mjOBJ_SITE, kSoleCellSites[f][c]);
+      int adr = -1;
+      for (int i = 0; site >= 0 && i < m->nsensor; ++i) {
+        if (m->sensor_type[i] == mjSENS_TOUCH && m->sensor_objid[i] == site) adr = m->sensor_adr[i];
+      }
+      sole_site_[f][c] = site;
+      sole_sensor_[f][c] = adr;
+      has_sole_cells_ = has_sole_cells_ && adr >= 0;
+    }
+  }
+}
 
 void BalanceEstimator::Reset() {
   zmp_inside_.Reset();
@@ -79,6 +93,30 @@ const BalanceState& BalanceEstimator::Update(const mjModel* m, mjData* d,
   s.capture_distance = CaptureDistance(omega0, config_.capture);
   s.balanced_raw = Capturable(s.support, s.xcom_margin, omega0, config_.capture);
   s.balanced = balanced_.Update(s.balanced_raw);
+
+  // Table 11: the sole cells' pressure (touch sensors, computed by the same mj_step/mj_forward
+  // as the contacts above) at the cells' ground positions
+  if (has_sole_cells_) {
+    SolePair feet;
+    for (std::size_t f = 0; f < feet.size(); ++f) {
+      feet[f].count = sole_site_[f].size();
+      for (std::size_t c = 0; c < sole_site_[f].size(); ++c) {
+        const mjtNum* at = d->site_xpos + 3 * sole_site_[f][c];
+        feet[f].position[c] = Eigen::Vector2d(at[0], at[1]);
+        feet[f].load[c] = d->sensordata[sole_sensor_[f][c]];
+      }
+    }
+    const SoleSupport sole = EstimateSoleSupport(feet, config_.load_threshold_n);
+    s.sole_cop = sole.loaded ? sole.cop : Eigen::Vector2d(s.com.head<2>());
+    s.sole_support = sole.domain;
+    s.sole_support_centre = sole.centre;
+    s.cop_support_scale = sole.cop_scale;
+  } else {
+    s.sole_cop = s.cop;
+    s.sole_support = s.support;
+    s.sole_support_centre = s.support_centre;
+    s.cop_support_scale = s.support.SupportScale(s.cop, s.support_centre);
+  }
   return s;
 }
 

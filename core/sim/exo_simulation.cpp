@@ -335,7 +335,7 @@ void ExoSimulation::FillState(RobotState* s) const {
   s->pelvis_rot = PelvisRotation();
   const BalanceState& b = Balance();
   s->zmp = b.zmp;
-  s->cop = b.cop;
+  s->cop = b.sole_cop;
   s->support = b.support;
   s->support_centre = b.support_centre;
   s->zmp_support_scale = b.support_scale;
@@ -354,3 +354,4 @@ void ExoSimulation::FillState(RobotState* s) const {
 }
 
 }  // namespace exo
+  s->cop_support_scale = b.cop_support_scale;

@@ -356,6 +356,10 @@ class CanBackendTest : public QObject {
     QCOMPARE(int(s.support.size()), 2);  // two loaded cells: a segment, no area
     QVERIFY(!s.zmp_inside);
     QVERIFY(std::isinf(s.zmp_support_scale));
+    // Table 11 (core/geometry/sole_support.h): only the right insole carries load, so its
+    // outline, the hull of its eight cells, is the domain. Cells 1 and 4 are neighbours on
+    // that hull, so their CoP lies on its edge: scale 1, inside the 100 % domain only
+    QVERIFY2(std::abs(s.cop_support_scale - 1.0) < 1e-9, qPrintable(QString::number(s.cop_support_scale)));
     const double pelvis_z = 0.421546 * std::cos(hip) + 0.40987 * std::cos(hip + knee) + 0.05;
     QVERIFY(std::abs(s.pelvis_pos.z() - pelvis_z) < 1e-6);
     // b: the XCoM (pelvis odometry, y = 0) lies a few cm beside the right insole's segment,

@@ -16,6 +16,7 @@ exo::SessionMetrics Example() {
   m.samples = 601;
   m.duration_s = 12;
   m.support_pct = {10, 20, 30, 40, 50};
+  m.cart_table_support_pct = {1, 2, 3, 4, 5};
   m.tracking_error_rad = {0.0995, 0.106, 0.1552, 0.1506};
   m.dtw.distance = {1, 2, 3, 4};
   m.dtw.window = 50;
@@ -81,6 +82,8 @@ class MetricValuesTest : public QObject {
     QTest::newRow("duration") << "duration" << 12.0 << "s";
     QTest::newRow("support 20") << "support_pct_20" << 10.0 << "%";
     QTest::newRow("support 100") << "support_pct_100" << 50.0 << "%";
+    QTest::newRow("cart-table support 20") << "cart_table_support_pct_20" << 1.0 << "%";
+    QTest::newRow("cart-table support 100") << "cart_table_support_pct_100" << 5.0 << "%";
     QTest::newRow("tracking rh") << "tracking_error_right_hip" << 0.0995 << "rad";
     QTest::newRow("tracking lk") << "tracking_error_left_knee" << 0.1506 << "rad";
     QTest::newRow("dtw lh") << "dtw_left_hip" << 2.0 << "rad";

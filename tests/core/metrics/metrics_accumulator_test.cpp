@@ -52,6 +52,7 @@ std::vector<exo::Sample> Session(double duration_s) {
       s.q[j] = 0.4 * std::sin(2 * M_PI * s.phase + j - 0.2 * (j + 1)) + 0.01 * j;
     }
     s.zmp_support_scale = (i % 7 == 0) ? kInf : 0.15 * (i % 9);
+    s.cop_support_scale = (i % 13 == 0) ? kInf : 0.1 * (i % 11);
     s.pelvis_x_m = 0.5 + 0.8 * t;
     const bool push = (t >= 3.0 && t < 3.2) || (t >= 7.0 && t < 7.1);
     const double since = t >= 7.0 ? t - 7.0 : t - 3.0;
@@ -70,20 +71,27 @@ class MetricsAccumulatorTest : public QObject {
 
  private slots:
   void supportProportions() {
-    // ten samples; 0.2 and 0.6 sit exactly on a level boundary (inside); inf, NaN: no support
+    // ten samples; 0.2 and 0.6 sit exactly on a level boundary (inside); inf, NaN: no support.
+    // Table 11 (support_pct) counts the CoP's scale, cart_table_support_pct the cart-table
+    // ZMP's: here the ZMP's are the CoP's reversed and doubled (exact), so the two shares differ
     const double scales[] = {
         0.1, 0.3, 0.6, 0.7, 0.9, 1.1, kInf, std::numeric_limits<double>::quiet_NaN(), 0.2, 1.0};
     std::vector<exo::Sample> samples;
-    for (double scale : scales) {
+    for (std::size_t i = 0; i < std::size(scales); ++i) {
       exo::Sample s;
       s.time_s = 0.1 * samples.size();
-      s.zmp_support_scale = scale;
+      s.cop_support_scale = scales[i];
+      s.zmp_support_scale = 2 * scales[std::size(scales) - 1 - i];
       samples.push_back(s);
     }
     const exo::SessionMetrics m = exo::ComputeMetrics(samples);
+    // CoP: <= 0.2: 0.1, 0.2; <= 0.4: + 0.3; <= 0.6: + 0.6; <= 0.8: + 0.7; <= 1: + 0.9, 1.0
     const double expected[] = {20, 30, 40, 50, 70};
+    // ZMP (2 x): 2.0, 0.4, NaN, inf, 2.2, 1.8, 1.4, 1.2, 0.6, 0.2
+    const double expected_cart_table[] = {10, 20, 30, 30, 30};
     for (std::size_t k = 0; k < exo::kSupportLevels.size(); ++k) {
       QCOMPARE(m.support_pct[k], expected[k]);
+      QCOMPARE(m.cart_table_support_pct[k], expected_cart_table[k]);
     }
   }
 
@@ -192,6 +200,7 @@ class MetricsAccumulatorTest : public QObject {
     QCOMPARE(m.samples, samples.size());
     QVERIFY(m.tracking_error_rad == all.tracking_error_rad);
     QVERIFY(m.support_pct == all.support_pct);
+    QVERIFY(m.cart_table_support_pct == all.cart_table_support_pct);
     QVERIFY(m.force_responses == all.force_responses);
   }
 

@@ -61,6 +61,37 @@ constexpr char kPendulumOnFoot[] = R"(
   </worldbody>
 </mujoco>)";
 
+// a 20 kg plank 0.2 x 0.4 m whose corners are sole cells: the right sole's cells at y = -0.2
+// (lateral, where the plank's corners touch) and -0.1 (medial, unloaded), the left's at +0.2 and
+// +0.1. A 10 kg mass 5 cm forward of the plank's centre puts the CoM at x = 0.325.
+constexpr char kPlankOnSoleCells[] = R"(
+<mujoco>
+  <option timestep="0.002"/>
+  <default><site type="box" size="0.02 0.02 0.01"/></default>
+  <worldbody>
+    <geom name="floor" type="plane" size="5 5 0.1"/>
+    <body name="plank" pos="0.3 0.2 0.02">
+      <freejoint/>
+      <geom type="box" size="0.1 0.2 0.02" mass="10"/>
+      <geom type="sphere" pos="0.05 0 0.05" size="0.03" mass="10" contype="0" conaffinity="0"/>
+      <site name="right_heel_lateral" pos="-0.1 -0.2 -0.02"/>
+      <site name="right_heel_medial" pos="-0.1 -0.1 -0.02"/>
+      <site name="right_toe_lateral" pos="0.1 -0.2 -0.02"/>
+      <site name="right_toe_medial" pos="0.1 -0.1 -0.02"/>
+      <site name="left_heel_lateral" pos="-0.1 0.2 -0.02"/>
+      <site name="left_heel_medial" pos="-0.1 0.1 -0.02"/>
+      <site name="left_toe_lateral" pos="0.1 0.2 -0.02"/>
+      <site name="left_toe_medial" pos="0.1 0.1 -0.02"/>
+    </body>
+  </worldbody>
+  <sensor>
+    <touch site="right_heel_lateral"/> <touch site="right_heel_medial"/>
+    <touch site="right_toe_lateral"/> <touch site="right_toe_medial"/>
+    <touch site="left_heel_lateral"/> <touch site="left_heel_medial"/>
+    <touch site="left_toe_lateral"/> <touch site="left_toe_medial"/>
+  </sensor>
+</mujoco>)";
+
 struct Scene {
   MjModelPtr m;
   MjDataPtr d;
@@ -102,6 +133,61 @@ class BalanceTest : public QObject {
     QVERIFY(std::abs(b.normal_force - 10 * 9.81) < 0.5);
     QVERIFY((b.xcom - b.com.head<2>()).norm() < 1e-3);
     QVERIFY(std::abs(b.com.z() - 0.1) < 2e-3);
+  }
+
+  // Table 11 on the sole cells, by hand: at rest the CoP is under the CoM, (0.325, 0.2); both
+  // soles carry half the weight, so the domain is the hull of all eight cells, x in [0.2, 0.4],
+  // y in [0, 0.4], centre (0.3, 0.2); the CoP's gauge is 0.025 / 0.1 = 0.25 (inside 40 %, not 20 %)
+  void soleCellsGiveTableElevensCopAndDomain() {
+    Scene s(kPlankOnSoleCells);
+    s.Step(500);
+    BalanceEstimator est(s.m.get());
+    const BalanceState& b = est.Update(s.m.get(), s.d.get(), Eigen::Vector3d::Zero());
+    const QString got = QString("sole cop (%1, %2), centre (%3, %4), area %5, scale %6")
+                            .arg(b.sole_cop.x()).arg(b.sole_cop.y()).arg(b.sole_support_centre.x())
+                            .arg(b.sole_support_centre.y()).arg(b.sole_support.Area()).arg(b.cop_support_scale);
+    QVERIFY2((b.sole_cop - Eigen::Vector2d(0.325, 0.2)).norm() < 1e-3, qPrintable(got));
+    QVERIFY2(std::abs(b.sole_support.Area() - 0.2 * 0.4) < 1e-4, qPrintable(got));
+    QVERIFY2((b.sole_support_centre - Eigen::Vector2d(0.3, 0.2)).norm() < 1e-3, qPrintable(got));
+    QVERIFY2(std::abs(b.cop_support_scale - 0.25) < 0.01, qPrintable(got));
+    // the contact CoP is the same point here (each corner contact lies in one cell)
+    QVERIFY2((b.cop - b.sole_cop).norm() < 1e-3, qPrintable(got));
+  }
+
+  // a model without the sole cells uses the contacts: the contact CoP in the contact hull
+  void withoutSoleCellsTableElevenFallsBackToTheContacts() {
+    Scene s(kRestingBox);
+    s.Step(500);
+    BalanceEstimator est(s.m.get());
+    const BalanceState& b = est.Update(s.m.get(), s.d.get(), Eigen::Vector3d::Zero());
+    QCOMPARE(b.sole_cop, b.cop);
+    QCOMPARE(b.sole_support.size(), b.support.size());
+    QCOMPARE(b.sole_support_centre, b.support_centre);
+    QVERIFY2(b.cop_support_scale < 0.02, qPrintable(QString::number(b.cop_support_scale)));
+  }
+
+  // the shipped model standing still: both soles loaded, the domain spans both feet (the
+  // hull of the corner cells: 0.157 m long, 2 x 0.0849 + 0.07 m wide), the CoP inside it
+  void standingModelsCopIsInsideTheFullDomain() {
+    SimConfig c;
+    ExoSimulation sim(c, test::StandingGait(test::kQuietStanceLean));
+    sim.Reset(0);
+    const double both_feet = 0.157 * (2 * 0.084887 + 0.07);
+    double worst = 0;
+    for (int i = 0; i < 50; ++i) {
+      QCOMPARE(sim.Step(test::StandingTargets(test::kQuietStanceLean)), TickStatus::kOk);
+      const BalanceState& b = sim.Balance();
+      if (sim.Time() < 0.2) continue;
+      worst = std::max(worst, b.cop_support_scale);
+      QVERIFY2(std::abs(b.sole_support.Area() - both_feet) < 0.05 * both_feet,
+               qPrintable(QString("domain %1 m^2, both feet %2").arg(b.sole_support.Area()).arg(both_feet)));
+      RobotState state;
+      sim.FillState(&state);
+      QCOMPARE(state.cop_support_scale, b.cop_support_scale);
+      QCOMPARE(state.cop, b.sole_cop);
+    }
+    qInfo("standing: largest CoP support scale %.3f", worst);
+    QVERIFY2(worst < 1.0, qPrintable(QString("CoP support scale up to %1").arg(worst)));
   }
 
   void appliedForcesEnterTheComAcceleration() {

@@ -2,8 +2,10 @@
 
 #include <sqlite3.h>
 
+#include <optional>
 #include <string>
 
+#include "database/database_location.h"
 #include "database/migrations.h"
 #include "database/session_recovery.h"
 
@@ -20,6 +22,7 @@ int64_t QueryInt64(const Database& db, std::string_view sql) {
 }  // namespace
 
 Database::Database(const std::string& path, const DatabaseOptions& options) : path_(path) {
+  if (!path.empty() && path != ":memory:") CreateOwnerOnlyIfMissing(path);  // 0600, not umask's
   const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
   const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) {
@@ -125,6 +128,19 @@ void Database::Configure() {
 }
 
 void Database::Migrate() {
+  // A migration may rebuild a table (kV3): foreign keys must be off meanwhile, or dropping the old
+  // table would cascade into its children. PRAGMA foreign_keys is a no-op inside a transaction,
+  // so it is switched here and restored on every path; each migration checks the keys itself
+  // before it commits.
+  struct ForeignKeysOff {
+    sqlite3* db;
+    ~ForeignKeysOff() { sqlite3_exec(db, "PRAGMA foreign_keys = ON", nullptr, nullptr, nullptr); }
+  };
+  std::optional<ForeignKeysOff> keys_off;
+  if (QueryInt64(*this, "PRAGMA user_version") < LatestSchemaVersion()) {
+    Exec("PRAGMA foreign_keys = OFF");
+    keys_off.emplace(ForeignKeysOff{db_});
+  }
   for (const Migration& migration : Migrations()) {
     Transaction tx(*this);
     // re-read under the write lock: another connection may have migrated meanwhile
@@ -144,6 +160,10 @@ void Database::Migrate() {
         Exec("PRAGMA application_id = " + std::to_string(kApplicationId));
       }
       Exec("PRAGMA user_version = " + std::to_string(migration.version));
+      if (QueryInt64(*this, "SELECT count(*) FROM pragma_foreign_key_check") != 0) {
+        throw DatabaseError(DatabaseErrorText(path_, "PRAGMA foreign_key_check",
+                                              "the migrated rows break a foreign key"));
+      }
       tx.Commit();
     } catch (const DatabaseError& e) {
       throw DatabaseError("file " + path_ + ": migration " + std::to_string(migration.version) +

@@ -175,9 +175,76 @@ CREATE TABLE metrics (
 ) STRICT;
 )sql";
 
-constexpr std::array<Migration, 2> kMigrations = {{
+// v3: 'fell' is a status of its own (issue 20 §2). SQLite cannot change a CHECK in place, so the
+// sessions table is rebuilt (SQLite's "other kinds of table schema changes"; Database::Migrate
+// turns foreign keys off while migrating and checks them before the commit). Rows that ended with
+// a fall event, stored as 'completed' (CLI) or 'aborted' (GUI) before, become 'fell', each with
+// an audit row saying so.
+constexpr std::string_view kV3 = R"sql(
+INSERT INTO audit_log (at_utc, who, table_name, row_id, action, change)
+SELECT strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 'schema migration 3', 'sessions', s.id, 'update',
+       'status ' || s.status || ' -> fell: the session ended with a fall'
+FROM sessions s
+WHERE s.status IN ('completed', 'aborted')
+  AND EXISTS (SELECT 1 FROM events e WHERE e.session_id = s.id AND e.type = 'fall')
+ORDER BY s.id;
+
+CREATE TABLE sessions_v3 (
+  id INTEGER PRIMARY KEY,
+  patient_id INTEGER REFERENCES patients(id) ON DELETE RESTRICT,
+  protocol_id INTEGER REFERENCES protocols(id) ON DELETE RESTRICT,
+  status TEXT NOT NULL
+    CHECK (status IN ('planned', 'running', 'completed', 'fell', 'aborted', 'interrupted')),
+  planned_at TEXT NOT NULL,
+  started_at TEXT,
+  ended_at TEXT,
+  run_by TEXT NOT NULL DEFAULT '',
+  notes TEXT NOT NULL DEFAULT '',
+  dropped_samples INTEGER NOT NULL DEFAULT 0,
+  dropped_events INTEGER NOT NULL DEFAULT 0
+) STRICT;
+
+INSERT INTO sessions_v3 (id, patient_id, protocol_id, status, planned_at, started_at, ended_at,
+                         run_by, notes, dropped_samples, dropped_events)
+SELECT s.id, s.patient_id, s.protocol_id,
+       CASE WHEN s.status IN ('completed', 'aborted')
+                 AND EXISTS (SELECT 1 FROM events e WHERE e.session_id = s.id AND e.type = 'fall')
+            THEN 'fell' ELSE s.status END,
+       s.planned_at, s.started_at, s.ended_at, s.run_by, s.notes, s.dropped_samples,
+       s.dropped_events
+FROM sessions s;
+
+DROP TABLE sessions;
+ALTER TABLE sessions_v3 RENAME TO sessions;
+CREATE INDEX sessions_patient ON sessions (patient_id);
+CREATE INDEX sessions_protocol ON sessions (protocol_id);
+CREATE INDEX sessions_status ON sessions (status);
+)sql";
+
+// v4: Table 11 on foot pressure (issue 25 §1; core/geometry/sole_support.h). Samples gain the
+// CoP's support scale (NULL, read as NaN, in sessions recorded before). The support_pct_* metrics
+// stored until now were computed on the cart-table ZMP: they keep their numbers under the name
+// of that measure, cart_table_support_pct_*, each relabelled session with an audit row; those
+// sessions have no foot-pressure support_pct_* (their samples hold no CoP scale to compute it).
+constexpr std::string_view kV4 = R"sql(
+INSERT INTO audit_log (at_utc, who, table_name, row_id, action, change)
+SELECT strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), 'schema migration 4', 'sessions', s.id, 'update',
+       'metrics support_pct_* -> cart_table_support_pct_*: computed on the cart-table ZMP, '
+       || 'not on foot pressure (Table 11)'
+FROM sessions s
+WHERE EXISTS (SELECT 1 FROM metrics m WHERE m.session_id = s.id AND m.name GLOB 'support_pct_*')
+ORDER BY s.id;
+
+UPDATE metrics SET name = 'cart_table_' || name WHERE name GLOB 'support_pct_*';
+
+ALTER TABLE samples ADD COLUMN cop_support_scale REAL;
+)sql";
+
+constexpr std::array<Migration, 4> kMigrations = {{
     {1, "patients, protocols, perturbation events, audit log", kV1},
     {2, "sessions, session parameters, samples, events, metrics", kV2},
+    {3, "session status 'fell'; sessions that ended with a fall marked so", kV3},
+    {4, "samples' CoP support scale; stored support_pct_* labelled as the cart-table ZMP's", kV4},
 }};
 
 }  // namespace

@@ -12,8 +12,8 @@ namespace {
 constexpr std::array<std::string_view, 4> kSexNames = {"unspecified", "female", "male", "other"};
 constexpr std::array<std::string_view, 4> kSideNames = {"none", "left", "right", "both"};
 constexpr std::array<std::string_view, 2> kModeNames = {"simulation", "hardware"};
-constexpr std::array<std::string_view, 5> kStatusNames = {"planned", "running", "completed",
-                                                          "aborted", "interrupted"};
+constexpr std::array<std::string_view, 6> kStatusNames = {"planned", "running", "completed",
+                                                          "aborted", "interrupted", "fell"};
 
 template <typename E, std::size_t N>
 E ParseName(const std::array<std::string_view, N>& names, std::string_view name, const char* what) {

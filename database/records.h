@@ -97,9 +97,11 @@ struct SessionParams {
   uint64_t seed = 0;                   ///< random seed of the session
 };
 
-/// Lifecycle of a session: planned -> running -> completed | aborted | interrupted;
-/// planned -> aborted (cancelled before it ran).
-enum class SessionStatus { kPlanned, kRunning, kCompleted, kAborted, kInterrupted };
+/// Lifecycle of a session: planned -> running -> completed | fell | aborted | interrupted;
+/// planned -> aborted (cancelled before it ran). 'fell': the session ended because the wearer
+/// fell (never 'completed'); the rule from a run's outcome to its status is in
+/// app/wiring/session_service.h.
+enum class SessionStatus { kPlanned, kRunning, kCompleted, kAborted, kInterrupted, kFell };
 
 /// What is needed to plan a session.
 struct SessionPlan {
@@ -118,7 +120,7 @@ struct SessionRecord {
   SessionParams params;
   std::string planned_at;  ///< ISO-8601 UTC
   std::string started_at;  ///< ISO-8601 UTC; empty until running
-  std::string ended_at;    ///< ISO-8601 UTC; empty until completed/aborted (and if interrupted)
+  std::string ended_at;    ///< ISO-8601 UTC; empty until it ended (and if interrupted)
   std::string run_by;      ///< who started it; empty until running
   std::string notes;
   int64_t dropped_samples = 0;  ///< samples the recorder's queue could not take

@@ -107,8 +107,8 @@ void SessionRepository::Finish(int64_t id, SessionStatus status, std::string_vie
   const SessionRecord session = Get(id);
   const bool allowed =
       (session.status == SessionStatus::kRunning &&
-       (status == SessionStatus::kCompleted || status == SessionStatus::kAborted ||
-        status == SessionStatus::kInterrupted)) ||
+       (status == SessionStatus::kCompleted || status == SessionStatus::kFell ||
+        status == SessionStatus::kAborted || status == SessionStatus::kInterrupted)) ||
       (session.status == SessionStatus::kPlanned && status == SessionStatus::kAborted);
   if (!allowed) {
     throw DatabaseError("session " + std::to_string(id) + " is " +

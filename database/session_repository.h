@@ -1,6 +1,6 @@
 #pragma once
 // Sessions: planning with their parameters, and the status lifecycle
-// planned -> running -> completed | aborted | interrupted (planned -> aborted = cancelled).
+// planned -> running -> completed | fell | aborted | interrupted (planned -> aborted = cancelled).
 
 #include <cstdint>
 #include <optional>
@@ -36,7 +36,7 @@ class SessionRepository {
   void MarkAborted(int64_t id, std::string_view who, std::string_view reason = {});
   /// running -> interrupted; `reason` goes into the audit row. Throws DatabaseError.
   void MarkInterrupted(int64_t id, std::string_view who, std::string_view reason = {});
-  /// Ends a session with `status` (completed, aborted or interrupted), sets ended_at (not for
+  /// Ends a session with `status` (completed, fell, aborted or interrupted), sets ended_at (not for
   /// interrupted) and stores the recorder's dropped counts. Throws DatabaseError.
   void Finish(int64_t id, SessionStatus status, std::string_view who, std::string_view reason,
               int64_t dropped_samples = 0, int64_t dropped_events = 0);

@@ -176,9 +176,10 @@ RecorderStats SqliteRecorder::Finish(SessionStatus status, std::string_view reas
     throw DatabaseError("session " + std::to_string(session_id_) +
                         ": the recorder was already finished");
   }
-  if (status != SessionStatus::kCompleted && status != SessionStatus::kAborted) {
+  if (status != SessionStatus::kCompleted && status != SessionStatus::kFell &&
+      status != SessionStatus::kAborted) {
     throw DatabaseError("session " + std::to_string(session_id_) +
-                        ": a recorder finishes a session as completed or aborted, not " +
+                        ": a recorder finishes a session as completed, fell or aborted, not " +
                         std::string(SessionStatusName(status)));
   }
   finished_ = true;

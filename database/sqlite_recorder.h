@@ -70,7 +70,7 @@ class SqliteRecorder final : public SampleSink {
   bool PushEvent(const SessionEvent& event) noexcept override;
 
   /// Stops the writer after it wrote everything queued, then marks the session `status`
-  /// (completed or aborted; `reason` goes into the audit row) with the dropped counts, and
+  /// (completed, fell or aborted; `reason` goes into the audit row) with the dropped counts, and
   /// releases the run lock. Samples that could not be written for good are counted as dropped
   /// and named in the audit row. Throws DatabaseError when the session cannot be marked (it
   /// then stays 'running' until the next open marks it interrupted) or if already finished.

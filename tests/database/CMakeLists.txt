@@ -2,7 +2,7 @@
 # temporary directory.
 set(CMAKE_AUTOMOC ON)  # QtTest classes are declared in the .cpp (#include "<name>.moc")
 foreach(name database_open patient_repository audit_log protocol_repository session_repository
-        sqlite_recorder)
+        sqlite_recorder session_status_migration)
   exo_add_test(${name}_test SOURCES ${name}_test.cpp LIBS exo::database LABELS database
     TIMEOUT 60)
 endforeach()

@@ -14,8 +14,8 @@ constexpr const char* kSampleColumns =
     "command_right_hip, command_left_hip, command_right_knee, command_left_knee, "
     "zmp_x, zmp_y, cop_x, cop_y, support_centre_x, support_centre_y, "
     "zmp_support_scale, zmp_margin_m, xcom_margin_m, support_points, pelvis_x_m, pelvis_z_m, "
-    "force_x_n, force_y_n, force_z_n, force_n, force_leg, flags";
-constexpr int kSampleColumnCount = 32;
+    "force_x_n, force_y_n, force_z_n, force_n, force_leg, flags, cop_support_scale";
+constexpr int kSampleColumnCount = 33;
 
 EventType ParseEventType(const std::string& name, const std::string& file) {
   for (int i = 0; i <= static_cast<int>(EventType::kInfo); ++i) {
@@ -72,6 +72,7 @@ void SampleRepository::AppendSample(int64_t session_id, int64_t tick, const Samp
   bind(s.force_n);
   bind(static_cast<int>(s.force_leg));
   bind(s.flags);
+  bind(s.cop_support_scale);
   insert.Run();
 }
 
@@ -128,6 +129,7 @@ std::vector<Sample> SampleRepository::Read(const char* where_order, int64_t sess
     s.force_n = query.Double(c++);
     s.force_leg = static_cast<ForceLeg>(query.Int64(c++));
     s.flags = static_cast<uint32_t>(query.Int64(c++));
+    s.cop_support_scale = query.Double(c++);  // NULL (before schema 4) reads as NaN
     samples.push_back(s);
   }
   return samples;

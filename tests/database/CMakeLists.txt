@@ -19,3 +19,5 @@ target_compile_definitions(recorder_crash_test PRIVATE
 add_dependencies(recorder_crash_test database_record_helper)
 exo_add_test(dataset_sink_test SOURCES dataset_sink_test.cpp LIBS exo::database LABELS database
   TIMEOUT 60)
+exo_add_test(support_measure_migration_test SOURCES support_measure_migration_test.cpp
+  LIBS exo::database LABELS database TIMEOUT 60)

@@ -63,6 +63,7 @@ inline Sample MakeSample(int i) {
   s.cop = {0.03 * x, -0.04 * x};
   s.support_centre = {0.05 * x, 0.06};
   s.zmp_support_scale = 0.25 + 0.0001 * x;
+  s.cop_support_scale = 0.5 + 0.0002 * x;
   s.zmp_margin_m = 0.02 - 0.00001 * x;
   s.xcom_margin_m = -0.01 + 0.00002 * x;
   s.support_points = i % 9;
@@ -101,6 +102,7 @@ inline std::string SampleDifference(const Sample& a, const Sample& b) {
     add(check("support_centre", a.support_centre[j], b.support_centre[j]));
   }
   add(check("zmp_support_scale", a.zmp_support_scale, b.zmp_support_scale));
+  add(check("cop_support_scale", a.cop_support_scale, b.cop_support_scale));
   add(check("zmp_margin_m", a.zmp_margin_m, b.zmp_margin_m));
   add(check("xcom_margin_m", a.xcom_margin_m, b.xcom_margin_m));
   add(check("support_points", a.support_points, b.support_points));

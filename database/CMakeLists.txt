@@ -21,3 +21,7 @@ exo_add_library(database
 target_link_libraries(exo_database PUBLIC SQLite::SQLite3 Eigen3::Eigen Threads::Threads)
 # the process database of the recognizer and corrector (paper §3-§4), a file of its own
 target_sources(exo_database PRIVATE process_database.cpp)
+# where the clinic database lives when no file is named (XDG data directory)
+target_sources(exo_database PRIVATE database_location.cpp)
+# a finished session copied in whole (exobalance-cli import)
+target_sources(exo_database PRIVATE session_import.cpp)

@@ -2,13 +2,13 @@
 //     [--seconds S | --cycles N] [--seed N] [--friction F] [--bws SHARE] [--phase P] [--by WHO]
 //     [--notes TEXT] [--realtime] [--json] [--backend sim|can] [--model FILE]
 //     [--wearer auto|reference|bdmg] [--can-plugin P --can-interface I --hw-config FILE]
+//     [--frames DIR [--frame-every N]]
 // exobalance-cli session list --db FILE [--patient CODE] [--json]
 // exobalance-cli session show --db FILE --id N [--json]
 //
-// A run plans the session with its parameters, records it through the SqliteRecorder (which
-// marks it running and holds its run lock), stores the metrics and marks it completed — also when
-// the wearer fell (the session ended by its own rule; the fall is in its events and metrics) —
-// or aborted (operator stop, emergency stop, backend fault, an error while running).
+// A run checks every input, then hands the session to the session service
+// (app/wiring/session_service.h, the same one the GUI calls): plan, record, run, store the
+// metrics, finish with the status its outcome gives (completed, fell or aborted).
 
 #include <fstream>
 #include <iomanip>
@@ -31,6 +31,18 @@
 
 namespace exo::cli {
 namespace {
+
+// what the command line asks for besides the session parameters
+struct RunRequest {
+  std::string controller;
+  std::optional<std::string> model_path;
+  app::WearerChoice wearer = app::WearerChoice::kAuto;
+  std::optional<Protocol> protocol;
+  SessionConfig session;
+  double friction = SimConfig{}.friction;
+  double body_weight_support = 0;  ///< share of m g, [0, 0.5]
+  uint64_t seed = 1;
+};
 
 struct ResolvedProtocol {
   std::optional<int64_t> id;
@@ -113,7 +125,7 @@ int Run(const std::vector<std::string>& argv) {
   const Args args(argv,
                   {"db", "patient", "protocol", "controller", "seconds", "cycles", "seed",
                    "friction", "bws", "phase", "by", "notes", "backend", "model", "wearer",
-                   "can-plugin", "can-interface", "hw-config"},
+                   "can-plugin", "can-interface", "hw-config", "frames", "frame-every"},
                   {"realtime", "json"});
   // --- every input checked before anything is written ---
   const std::string who = Actor(args);
@@ -190,44 +202,42 @@ int Run(const std::vector<std::string>& argv) {
     request.protocol = protocol.protocol;
   }
 
-  // --- plan, record, run ---
-  SessionRepository sessions(*db);
-  int64_t id = 0;
+  // --- plan, record, run, store metrics, finish: the session service ---
+  app::SessionStart start;
+  start.plan = plan;
+  start.who = who;
+  start.start_phase = request.session.start_phase;
+  start.realtime = request.session.realtime;
+  start.model_path = request.model_path;
+  start.wearer = request.wearer;
+  start.hw_config = backend.hw_config;
+  start.can_plugin = backend.can_plugin;
+  start.can_interface = backend.can_interface;
+  start.frames_dir = args.Optional("frames");
+  start.frame_every = static_cast<int>(args.Integer("frame-every", 5, 1, 1000));
+  if (start.frames_dir && (start.realtime || backend.mode == SessionMode::kHardware)) {
+    throw UsageError("--frames renders simulated sessions in batch mode only (no --realtime, "
+                     "no --backend can)");
+  }
+  if (backend.mode == SessionMode::kHardware && request.protocol) {
+    std::cerr << "note: on --backend can the protocol '" << request.protocol->name
+              << "' is recorded with the session; its perturbations are applied by the "
+                 "therapist or by exobalance-drive-sim --protocol, not by the CLI\n";
+  }
+  app::StoredSessionResult result;
   try {
-    id = sessions.CreatePlanned(plan, who);
+    result = app::RunStoredSession(*args.Optional("db"), gait, start);
   } catch (const ValidationError& e) {
     throw UsageError(e.what());
   }
-  SqliteRecorder recorder(*args.Optional("db"), id, who);  // planned -> running, run lock held
-  {
-    std::ostringstream settings;
-    settings << std::fixed << std::setprecision(4) << "run settings: backend " << backend.name
-             << ", wearer " << wearer_name << ", start phase " << request.session.start_phase
-             << (request.session.realtime ? ", realtime" : ", batch");
-    recorder.PushEvent(SessionEvent::Make(0, EventType::kInfo, settings.str(),
-                                          kRunSettingsEventCode, request.session.start_phase));
-  }
-  RunResult result;
-  try {
-    result = RunOnBackend(backend, request, gait, {&recorder});
-  } catch (const std::exception& e) {
-    recorder.Finish(SessionStatus::kAborted, std::string("error while running: ") + e.what());
-    throw;
-  }
-  const std::vector<MetricValue> metrics = ToMetricValues(result.metrics);
-  try {
-    MetricRepository(*db).Store(id, metrics);
-  } catch (const std::exception& e) {
-    recorder.Finish(SessionStatus::kAborted, std::string("metrics not stored: ") + e.what());
-    throw;
-  }
-  const bool ran_to_end = result.outcome == SessionOutcome::kCompleted ||
-                          result.outcome == SessionOutcome::kFallen;
-  std::ostringstream reason;
-  reason << "outcome " << SessionOutcomeName(result.outcome) << " at " << result.seconds << " s";
-  const RecorderStats stats = recorder.Finish(
-      ran_to_end ? SessionStatus::kCompleted : SessionStatus::kAborted, reason.str());
-  const SessionRecord record = sessions.Get(id);
+  if (!result.backend_summary.empty()) std::cerr << result.backend_summary << "\n";
+  const int64_t id = result.session_id;
+  const std::vector<MetricValue>& metrics = result.metric_values;
+  const SessionRecord record = SessionRepository(*db).Get(id);
+  struct {
+    int64_t samples_written, events_written, dropped_samples, dropped_events;
+  } stats{result.samples_written, result.events_written, result.dropped_samples,
+          result.dropped_events};
 
   if (args.Flag("json")) {
     nlohmann::json j;
@@ -270,6 +280,10 @@ int Run(const std::vector<std::string>& argv) {
               << ", falls " << MetricOr(metrics, "falls", 0) << ", distance "
               << MetricOr(metrics, "distance", 0) << " m\n";
   }
+  if (!result.error.empty()) {
+    std::cerr << "session " << id << ": " << result.error << "\n";
+    return 1;
+  }
   return 0;
 }
 
@@ -308,7 +322,7 @@ int List(const std::vector<std::string>& argv) {
     if (s.protocol_id) {
       if (auto p = protocols.Find(*s.protocol_id)) protocol = p->name;
     }
-    bool fell = false;
+    bool fell = s.status == SessionStatus::kFell;
     for (const SessionEvent& e : samples.ReadEvents(s.id)) fell |= e.type == EventType::kFall;
     const int64_t n = samples.CountSamples(s.id);
     if (args.Flag("json")) {

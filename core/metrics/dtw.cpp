@@ -28,6 +28,9 @@ DtwResult Dtw(std::span<const double> a, std::span<const double> b,
   // row i + 1 reads nothing of row i that was not written (no O(m) reset per row)
   std::vector<double> prev(m + 1, kInf);
   std::vector<double> cur(m + 1, kInf);
+  // path length (pairs) of the chosen path to D[i][j]; ties in cost go to the shorter path
+  std::vector<std::size_t> prev_len(m + 1, 0);
+  std::vector<std::size_t> cur_len(m + 1, 0);
   prev[0] = 0;
   for (std::size_t i = 1; i <= n; ++i) {
     const std::size_t lo = i > w ? i - w : 1;
@@ -35,15 +38,27 @@ DtwResult Dtw(std::span<const double> a, std::span<const double> b,
     cur[lo - 1] = kInf;
     const double ai = a[i - 1];
     for (std::size_t j = lo; j <= hi; ++j) {
-      const double best = std::min({prev[j - 1], prev[j], cur[j - 1]});
+      double best = prev[j - 1];
+      std::size_t len = prev_len[j - 1];
+      const auto consider = [&](double cost, std::size_t length) {
+        if (cost < best || (cost == best && length < len)) {
+          best = cost;
+          len = length;
+        }
+      };
+      consider(prev[j], prev_len[j]);
+      consider(cur[j - 1], cur_len[j - 1]);
       cur[j] = std::abs(ai - b[j - 1]) + best;
+      cur_len[j] = len + 1;
     }
     if (hi < m) {
       cur[hi + 1] = kInf;
     }
     std::swap(prev, cur);
+    std::swap(prev_len, cur_len);
   }
   result.distance = prev[m];
+  result.path_length = prev_len[m];
   return result;
 }
 

@@ -15,6 +15,10 @@ struct DtwResult {
   /// Sakoe-Chiba half-width actually used, in samples (|i - j| <= window on the path); nullopt
   /// when the full cost matrix was searched (no band).
   std::optional<std::size_t> window;
+  /// Number of (i, j) pairs on the optimal warping path, max(n, m) <= path_length <= n + m - 1;
+  /// 0 when either series is empty. Among paths of equal cost the shortest is taken, so the
+  /// figure is well defined (equal series give n).
+  std::size_t path_length = 0;
 
   bool operator==(const DtwResult&) const = default;
 };
@@ -23,7 +27,7 @@ struct DtwResult {
 /// (1,1), path from (0,0) to (n-1,m-1). `band`: Sakoe-Chiba window in samples, nullopt for none;
 /// it is widened to |n - m| when smaller, since no path could end otherwise (the result reports the
 /// window used). Both empty: 0; exactly one empty: +infinity. O(n*min(m, 2w+1)) time, O(m) memory
-/// (two rows). Allocates the two rows: not for the control tick. Any thread.
+/// (two rows of cost, two of path length). Allocates the rows: not for the control tick. Any thread.
 DtwResult Dtw(std::span<const double> a, std::span<const double> b,
               std::optional<std::size_t> band = std::nullopt);
 

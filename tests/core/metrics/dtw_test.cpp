@@ -46,26 +46,27 @@ class DtwTest : public QObject {
     QTest::addColumn<B>("band");
     QTest::addColumn<double>("distance");
     QTest::addColumn<B>("window");
+    QTest::addColumn<int>("path_length");  // pairs on the optimal path, the shortest on ties
     // identical series cost nothing
-    QTest::newRow("identical") << V{1, 2, 3} << V{1, 2, 3} << B{} << 0.0 << B{};
-    QTest::newRow("identical, band 0") << V{1, 2, 3} << V{1, 2, 3} << B{0} << 0.0 << B{0};
+    QTest::newRow("identical") << V{1, 2, 3} << V{1, 2, 3} << B{} << 0.0 << B{} << 3;
+    QTest::newRow("identical, band 0") << V{1, 2, 3} << V{1, 2, 3} << B{0} << 0.0 << B{0} << 3;
     // b is a delayed by one sample: warping absorbs the shift ...
-    QTest::newRow("shifted, full") << V{0, 0, 1, 2, 3} << V{0, 1, 2, 3, 3} << B{} << 0.0 << B{};
-    QTest::newRow("shifted, band 1") << V{0, 0, 1, 2, 3} << V{0, 1, 2, 3, 3} << B{1} << 0.0 << B{1};
+    QTest::newRow("shifted, full") << V{0, 0, 1, 2, 3} << V{0, 1, 2, 3, 3} << B{} << 0.0 << B{} << 6;
+    QTest::newRow("shifted, band 1") << V{0, 0, 1, 2, 3} << V{0, 1, 2, 3, 3} << B{1} << 0.0 << B{1} << 6;
     // ... unless the band forbids it: band 0 is the diagonal, 0+1+1+1+0
-    QTest::newRow("shifted, band 0") << V{0, 0, 1, 2, 3} << V{0, 1, 2, 3, 3} << B{0} << 3.0 << B{0};
+    QTest::newRow("shifted, band 0") << V{0, 0, 1, 2, 3} << V{0, 1, 2, 3, 3} << B{0} << 3.0 << B{0} << 5;
     // a peak one sample late: diagonal |5-0| + |0-5| = 10, warped 0
-    QTest::newRow("late peak, band 0") << V{0, 5, 0, 0} << V{0, 0, 5, 0} << B{0} << 10.0 << B{0};
-    QTest::newRow("late peak, band 1") << V{0, 5, 0, 0} << V{0, 0, 5, 0} << B{1} << 0.0 << B{1};
+    QTest::newRow("late peak, band 0") << V{0, 5, 0, 0} << V{0, 0, 5, 0} << B{0} << 10.0 << B{0} << 4;
+    QTest::newRow("late peak, band 1") << V{0, 5, 0, 0} << V{0, 0, 5, 0} << B{1} << 0.0 << B{1} << 5;
     // unequal lengths: D rows 1,2,3,4 / 1,1,1,1 / 2,2,2,2 -> 2; band 0 widens to |3-4| = 1
-    QTest::newRow("unequal, full") << V{1, 2, 3} << V{2, 2, 2, 2} << B{} << 2.0 << B{};
-    QTest::newRow("unequal, band widened") << V{1, 2, 3} << V{2, 2, 2, 2} << B{0} << 2.0 << B{1};
+    QTest::newRow("unequal, full") << V{1, 2, 3} << V{2, 2, 2, 2} << B{} << 2.0 << B{} << 4;
+    QTest::newRow("unequal, band widened") << V{1, 2, 3} << V{2, 2, 2, 2} << B{0} << 2.0 << B{1} << 4;
     // one sample against three: every pair on the path, 2 + 1 + 3
-    QTest::newRow("single vs three") << V{3} << V{1, 2, 6} << B{} << 6.0 << B{};
-    QTest::newRow("single vs three, band 0") << V{3} << V{1, 2, 6} << B{0} << 6.0 << B{2};
-    QTest::newRow("both empty") << V{} << V{} << B{} << 0.0 << B{};
+    QTest::newRow("single vs three") << V{3} << V{1, 2, 6} << B{} << 6.0 << B{} << 3;
+    QTest::newRow("single vs three, band 0") << V{3} << V{1, 2, 6} << B{0} << 6.0 << B{2} << 3;
+    QTest::newRow("both empty") << V{} << V{} << B{} << 0.0 << B{} << 0;
     QTest::newRow("one empty") << V{} << V{1} << B{} << std::numeric_limits<double>::infinity()
-                               << B{};
+                               << B{} << 0;
   }
   void handComputed() {
     QFETCH(std::vector<double>, a);
@@ -73,9 +74,12 @@ class DtwTest : public QObject {
     QFETCH(std::optional<std::size_t>, band);
     QFETCH(double, distance);
     QFETCH(std::optional<std::size_t>, window);
+    QFETCH(int, path_length);
     const exo::DtwResult r = exo::Dtw(a, b, band);
     QCOMPARE(r.distance, distance);
     QCOMPARE(r.window, window);
+    QCOMPARE(r.path_length, static_cast<std::size_t>(path_length));
+    QCOMPARE(exo::Dtw(b, a, band).path_length, static_cast<std::size_t>(path_length));
     // DTW is symmetric
     QCOMPARE(exo::Dtw(b, a, band).distance, distance);
   }
@@ -99,6 +103,8 @@ class DtwTest : public QObject {
       QVERIFY(std::abs(banded - ReferenceDtw(a, b, std::max(band, gap))) < 1e-12);
       QVERIFY(std::abs(full - ReferenceDtw(a, b, 1000)) < 1e-12);
       QVERIFY(full <= banded + 1e-12);  // a band can only restrict the search
+      const std::size_t pairs = exo::Dtw(a, b, band).path_length;
+      QVERIFY(pairs >= std::max(a.size(), b.size()) && pairs <= a.size() + b.size() - 1);
     }
   }
 

@@ -19,6 +19,7 @@ exo_add_library(ui
   patients/patient_form.cpp
   patients/patient_table_model.cpp
   patients/patients_screen.cpp
+  patients/progress_view.cpp
   patients/session_history_model.cpp
   protocols/event_form.cpp
   protocols/protocol_editor.cpp

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "app/cli/command_table.h"
+
 namespace exo::cli {
 
 Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& known,
@@ -25,6 +27,44 @@ Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& kn
     }
     if (i + 1 >= argv.size()) throw UsageError("option '" + a + "' needs a value");
     values_[name] = argv[++i];
+  }
+}
+
+Args::Args(const std::vector<std::string>& argv, const CommandSpec& spec) {
+  const std::string usage = "\nusage: " + std::string(ProgramName(spec.program)) + " " + Synopsis(spec);
+  auto find = [&](const std::string& name) -> const OptionSpec* {
+    for (const OptionSpec& o : spec.options) {
+      if (o.name == name) return &o;
+    }
+    return nullptr;
+  };
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    const std::string& a = argv[i];
+    if (a.rfind("--", 0) != 0 || a.size() == 2) {
+      if (positionals_.size() >= spec.max_positionals) {
+        throw UsageError("unexpected argument '" + a + "'" + usage);
+      }
+      positionals_.push_back(a);
+      continue;
+    }
+    const std::string name = a.substr(2);
+    const OptionSpec* o = find(name);
+    if (o == nullptr) throw UsageError("unknown option '" + a + "'" + usage);
+    if (o->value.empty()) {
+      flags_.insert(name);
+      continue;
+    }
+    if (i + 1 >= argv.size()) throw UsageError("option '" + a + "' needs a value (" + o->value + ")");
+    if (values_.count(name)) throw UsageError("option '" + a + "' is given twice");
+    values_[name] = argv[++i];
+  }
+  for (const OptionSpec& o : spec.options) {
+    if (o.required && !values_.count(o.name)) {
+      throw UsageError("--" + o.name + " " + o.value + " is required" + usage);
+    }
+  }
+  if (positionals_.size() < spec.min_positionals) {
+    throw UsageError("missing argument: " + spec.positionals + usage);
   }
 }
 
@@ -79,5 +119,6 @@ app::WearerChoice WearerOption(const Args& args) {
   if (w == "bdmg") return app::WearerChoice::kBdmg;
   throw UsageError("--wearer must be auto, reference or bdmg, got '" + w + "'");
 }
+
 
 }  // namespace exo::cli

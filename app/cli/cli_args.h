@@ -12,6 +12,8 @@
 
 namespace exo::cli {
 
+struct CommandSpec;  // app/cli/command_table.h
+
 /// A usage error: the CLI prints the message and exits with code 2.
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -24,16 +26,23 @@ class Args {
   /// `flags` are the switches that take no value; every other "--name" takes one.
   Args(const std::vector<std::string>& argv, const std::set<std::string>& known_options,
        const std::set<std::string>& flags);
+  /// Parses `argv` (the arguments after the command and subcommand) against the table's line
+  /// `spec`. UsageError, naming the problem and showing the synopsis: an unknown option, an option
+  /// without its value, a required option missing, too few or too many positional arguments.
+  Args(const std::vector<std::string>& argv, const CommandSpec& spec);
   bool Flag(const std::string& name) const { return flags_.count(name) > 0; }
   bool Has(const std::string& name) const { return values_.count(name) > 0; }
   std::string String(const std::string& name, const std::string& fallback) const;
   std::optional<std::string> Optional(const std::string& name) const;
   double Number(const std::string& name, double fallback, double lo, double hi) const;
   long long Integer(const std::string& name, long long fallback, long long lo, long long hi) const;
+  /// The arguments that are not options, in order (only with a CommandSpec that has them).
+  const std::vector<std::string>& Positionals() const { return positionals_; }
 
  private:
   std::map<std::string, std::string> values_;
   std::set<std::string> flags_;
+  std::vector<std::string> positionals_;
 };
 
 /// The --wearer option (auto, reference or bdmg; default auto). Throws UsageError otherwise.

@@ -2,13 +2,18 @@
 //     [--pdf OUT.pdf] [--csv OUT.csv] [--title TEXT]
 // The comparison of the chosen sessions grouped by controller (ui/report): Table 11 layout,
 // DTW, tracking error, force response; as PDF with plots and as CSV (at least one of them).
+// exobalance-cli report progress --db FILE --patient CODE [--pdf OUT.pdf] [--csv OUT.csv]
+// The patient's progress (ui/report/patient_progress.h): each session's stored figures by date,
+// as trend plots (PDF) and a table (CSV); without files, the table on stdout.
 // Files are written under a temporary name and renamed at the end: an error leaves none.
 
 #include <QGuiApplication>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -16,6 +21,7 @@
 
 #include "app/cli/clinic_commands.h"
 #include "app/cli/clinic_support.h"
+#include "ui/report/patient_progress.h"
 #include "ui/report/report_csv.h"
 #include "ui/report/report_pdf.h"
 #include "ui/report/trial_loader.h"
@@ -75,9 +81,92 @@ std::unique_ptr<QGuiApplication> MakeGuiApplication() {
   return std::make_unique<QGuiApplication>(argc, argv);
 }
 
+// writes each (path, content writer) under "<path>.part", then renames them all; none on error
+void WriteAll(const std::vector<std::pair<std::string, std::function<void(const std::string&)>>>& files) {
+  std::vector<std::filesystem::path> parts;
+  try {
+    for (const auto& [path, write] : files) {
+      parts.emplace_back(path + ".part");
+      write(parts.back().string());
+    }
+  } catch (...) {
+    std::error_code ec;
+    for (const auto& p : parts) std::filesystem::remove(p, ec);
+    throw;
+  }
+  for (const auto& [path, write] : files) std::filesystem::rename(path + ".part", path);
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+int Progress(const std::vector<std::string>& argv) {
+  const Args args(argv, {"db", "patient", "pdf", "csv"}, {});
+  if (!args.Has("patient")) throw UsageError("--patient CODE is required");
+  const auto pdf = args.Optional("pdf");
+  const auto csv = args.Optional("csv");
+  if (pdf) CheckOutput("pdf", *pdf);
+  if (csv) CheckOutput("csv", *csv);
+  if (pdf && csv && std::filesystem::path(*pdf) == std::filesystem::path(*csv)) {
+    throw UsageError("--pdf and --csv name the same file");
+  }
+  auto db = OpenDatabase(args, /*may_create=*/false);
+  const Patient patient = RequirePatient(*db, args.String("patient", ""));
+  const report::PatientProgress progress = report::loadPatientProgress(*db, patient.id);
+  if (progress.points.empty() && (pdf || csv)) {
+    throw UsageError("patient " + patient.code + " has no session with stored metrics yet");
+  }
+  std::vector<std::pair<std::string, std::function<void(const std::string&)>>> files;
+  if (csv) {
+    files.emplace_back(*csv, [&](const std::string& part) {
+      WriteText(part, report::progressCsv(progress));
+    });
+  }
+  std::unique_ptr<QGuiApplication> app;
+  if (pdf) {
+    app = MakeGuiApplication();
+    files.emplace_back(*pdf, [&](const std::string& part) {
+      report::writeProgressPdf(progress, QString::fromStdString(part));
+    });
+  }
+  WriteAll(files);
+
+  const auto& measures = report::progressMeasures();
+  std::cout << "progress of " << patient.code << ": " << progress.points.size() << " sessions";
+  if (pdf) std::cout << " -> " << *pdf;
+  if (csv) std::cout << " -> " << *csv;
+  std::cout << "\n" << std::left << std::setw(7) << "id" << std::setw(18) << "date" << std::setw(11)
+            << "controller" << std::setw(10) << "status";
+  const std::size_t shown[] = {0, 1, 2, 4, 6, 7, 8, 10};  // 100 %, 40 %, DTW hip/knee, force...
+  const char* heads[] = {"100%", "40%", "dtwRhip", "dtwRknee", "peakN", "t<10N", "dist_m", "falls"};
+  for (const char* h : heads) std::cout << std::right << std::setw(9) << h;
+  std::cout << "\n" << std::fixed << std::setprecision(2);
+  for (const report::ProgressPoint& p : progress.points) {
+    std::cout << std::left << std::setw(7) << p.session_id << std::setw(18)
+              << p.date.substr(0, 16) << std::setw(11) << p.controller << std::setw(10)
+              << p.status << std::right;
+    for (std::size_t i : shown) {
+      if (i < measures.size() && std::isfinite(p.values[i])) {
+        std::cout << std::setw(9) << p.values[i];
+      } else {
+        std::cout << std::setw(9) << "-";
+      }
+    }
+    std::cout << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int ReportCommand(const std::vector<std::string>& argv) {
+  if (!argv.empty() && argv[0] == "progress") {
+    return Progress(std::vector<std::string>(argv.begin() + 1, argv.end()));
+  }
   const Args args(argv, {"db", "sessions", "span", "pdf", "csv", "title"}, {});
   if (!args.Has("sessions")) throw UsageError("--sessions 1,2,3 is required");
   const std::vector<int64_t> ids = ParseIdList("sessions", args.String("sessions", ""));

@@ -4,7 +4,7 @@
 set(CMAKE_AUTOMOC ON)
 add_library(exo_gui_wiring STATIC session_launcher.cpp recorded_session.cpp demo_data.cpp
   gui_automation.cpp)
-target_link_libraries(exo_gui_wiring PUBLIC exo::ui exo_app_wiring exo::hw)
+target_link_libraries(exo_gui_wiring PUBLIC exo::ui exo_session_service)
 
 add_executable(exobalance main.cpp)
 target_link_libraries(exobalance PRIVATE exo_gui_wiring)

@@ -1,7 +1,7 @@
 #pragma once
-// The GUI's session launcher: plans the session in the database and runs it — in MuJoCo, or on
-// the exoskeleton over CAN — through the SessionRunner on its own thread, recording into SQLite
-// (DESIGN.md "A session, as data"; "Hardware behind an interface": chosen at run time).
+// The GUI's session launcher: hands the New session screen's request to the one session service
+// (app/wiring/session_service.h), which plans, records, runs (MuJoCo, or the exoskeleton over
+// CAN) and stores it exactly as the CLI's `session run` does.
 
 #include <memory>
 #include <string>

@@ -15,7 +15,7 @@
 #include "core/gait/joints.h"
 #include "core/geometry/convex_polygon.h"
 
-namespace exo::gui {
+namespace exo::app {
 
 /// Passes every call to `inner`. Read() copies the support polygon (fixed size) and, when
 /// `pose_nq` is 7 + 30 (free root + the 30 joints in model order), the pose as qpos, under a
@@ -87,4 +87,4 @@ class StateTap final : public Backend {
   std::vector<double> qpos_;
 };
 
-}  // namespace exo::gui
+}  // namespace exo::app

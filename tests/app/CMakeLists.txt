@@ -20,3 +20,9 @@ target_compile_definitions(can_session_test PRIVATE EXO_CLI="$<TARGET_FILE:exoba
 add_dependencies(can_session_test exobalance-cli exobalance-drive-sim)
 # the shipped BDMG loads against the spec and does what its model card says
 exo_add_test(shipped_model_test SOURCES shipped_model_test.cpp LIBS exo_app_wiring LABELS app TIMEOUT 300)
+# one session service: the CLI's `session run` and the GUI's launcher store the same record
+exo_add_test(session_service_test SOURCES session_service_test.cpp LIBS exo_gui_wiring LABELS app
+  TIMEOUT 300)
+target_compile_definitions(session_service_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>")
+add_dependencies(session_service_test exobalance-cli)
+set_property(TEST session_service_test APPEND PROPERTY ENVIRONMENT "LP_NUM_THREADS=1")

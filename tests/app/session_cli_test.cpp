@@ -1,7 +1,8 @@
 // The clinical-record commands of exobalance-cli as a user runs them (QProcess) against real
 // SQLite files: patient/protocol registration, session run (samples, events, metrics stored,
-// status completed), session list/show, report (PDF + CSV with the Table 11 rows), export (CSV
-// header and rows, --degrees, JSON), and every error exits 2 and writes nothing.
+// status completed, or fell when the wearer fell), session list/show, report (PDF + CSV with the
+// Table 11 rows), export (CSV header and rows, --degrees, JSON), and every error exits 2 and
+// writes nothing.
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -107,16 +108,17 @@ class SessionCliTest : public QObject {
     const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
     const qint64 id = j.value("session_id").toInteger();
     QVERIFY(id > 0);
-    QCOMPARE(j.value("status").toString(), QString("completed"));
-    QVERIFY2(j.value("outcome").toString() == "completed" || j.value("outcome").toString() == "fallen",
-             qPrintable(r.out));
+    // a fall is its own status: never 'completed'
+    const bool fell = j.value("outcome").toString() == "fallen";
+    QVERIFY2(fell || j.value("outcome").toString() == "completed", qPrintable(r.out));
+    QCOMPARE(j.value("status").toString(), QString(fell ? "fell" : "completed"));
     const QJsonObject metrics = j.value("metrics").toObject();
     QVERIFY(metrics.contains("support_pct_100"));
     QCOMPARE(metrics.value("support_pct_100").toObject().value("unit").toString(), QString("%"));
 
     exo::Database db(db_.toStdString());
     const exo::SessionRecord s = exo::SessionRepository(db).Get(id);
-    QCOMPARE(s.status, exo::SessionStatus::kCompleted);
+    QCOMPARE(s.status, fell ? exo::SessionStatus::kFell : exo::SessionStatus::kCompleted);
     QCOMPARE(s.params.controller, std::string("admittance"));
     QCOMPARE(s.params.seed, uint64_t{7});
     QCOMPARE(*s.params.duration_s, 1.5);
@@ -144,7 +146,7 @@ class SessionCliTest : public QObject {
     const Result show = MustRun({"session", "show", "--db", db_, "--id", QString::number(id), "--json"});
     QCOMPARE(show.code, 0);
     const QJsonObject sj = QJsonDocument::fromJson(show.out.toUtf8()).object();
-    QCOMPARE(sj.value("status").toString(), QString("completed"));
+    QCOMPARE(sj.value("status").toString(), QString(fell ? "fell" : "completed"));
     QCOMPARE(sj.value("samples").toInteger(), qint64(n));
     QCOMPARE(sj.value("protocol").toObject().value("name").toString(), QString("Test 1"));
     const Result list = MustRun({"session", "list", "--db", db_, "--patient", "P001", "--json"});
@@ -207,6 +209,35 @@ class SessionCliTest : public QObject {
     QVERIFY(lines.filter(QRegularExpression("^dtw_span_0.6_1.2s,left_hip,rad,")).size() == 1);
     QVERIFY(lines.filter(QRegularExpression("^force_response,time_to_below_10N,s,")).size() == 1);
     QVERIFY(lines.filter(QRegularExpression("^tracking_error,right_knee,rad,")).size() == 1);
+  }
+
+  void reportProgressOfAPatient() {
+    // P001's sessions so far (earlier test functions ran them), by date
+    exo::Database db(db_.toStdString());
+    const auto p001 = exo::SessionRepository(db).ListAll();
+    int ran = 0;
+    for (const auto& s : p001) ran += s.patient_id && exo::MetricRepository(db).Read(s.id).size() > 0;
+    QVERIFY(ran >= 4);
+    const QString pdf = dir_.filePath("progress.pdf"), csv = dir_.filePath("progress.csv");
+    const Result r = MustRun({"report", "progress", "--db", db_, "--patient", "P001", "--pdf", pdf,
+                              "--csv", csv});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.out.contains("progress of P001"), qPrintable(r.out));
+    QFile f(pdf);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    QVERIFY(f.readAll().startsWith("%PDF"));
+    QStringList rows;
+    for (const QString& l : Lines(csv)) {
+      if (!l.startsWith('#') && !l.startsWith("session,")) rows << l;
+    }
+    QCOMPARE(rows.size(), ran);  // one row per session that ran, all of them P001's
+    QVERIFY(Lines(csv).filter(QRegularExpression("^session,date,days,controller,status,protocol,"
+                                                 "support_pct_100,support_pct_40,dtw_right_hip,"))
+                .size() == 1);
+    // without files: the table on stdout, one line per session
+    const Result table = MustRun({"report", "progress", "--db", db_, "--patient", "P001"});
+    QCOMPARE(table.code, 0);
+    QCOMPARE(table.out.split('\n', Qt::SkipEmptyParts).size(), ran + 2);
   }
 
   void exportCsvAndJson() {
@@ -290,6 +321,11 @@ class SessionCliTest : public QObject {
                               << "--span";
     QTest::newRow("bad session list") << QStringList{"report", "--db", db, "--sessions", "1,x", "--csv", out}
                                       << "--sessions";
+    QTest::newRow("progress unknown patient") << QStringList{"report", "progress", "--db", db, "--patient",
+                                                             "NOPE", "--pdf", out}
+                                              << "NOPE";
+    QTest::newRow("progress no patient") << QStringList{"report", "progress", "--db", db, "--csv", out}
+                                         << "--patient";
     QTest::newRow("patient height") << QStringList{"patient", "add", "--db", db, "--code", "P9", "--name", "X",
                                                    "--birth-year", "1980", "--sex", "male", "--height-m", "5",
                                                    "--weight-kg", "70"}

@@ -18,6 +18,7 @@ SessionEnd classify(const SessionRecord& r, const std::vector<SessionEvent>& eve
     case SessionStatus::kRunning: return SessionEnd::kRunning;
     case SessionStatus::kInterrupted: return SessionEnd::kInterrupted;
     case SessionStatus::kCompleted: return SessionEnd::kCompleted;
+    case SessionStatus::kFell: return SessionEnd::kFallen;
     case SessionStatus::kAborted: break;
   }
   // the most severe reason recorded wins
@@ -76,7 +77,8 @@ QString sessionEndText(SessionEnd end) {
     case SessionEnd::kEmergencyStopped:
       text = QT_TRANSLATE_NOOP("exo::ui::SessionEnd", "emergency stop");
       break;
-    case SessionEnd::kFallen: text = QT_TRANSLATE_NOOP("exo::ui::SessionEnd", "fallen"); break;
+    // the database's status name, so every list says a fall the same way (issue 20 §2)
+    case SessionEnd::kFallen: text = QT_TRANSLATE_NOOP("exo::ui::SessionEnd", "fell"); break;
     case SessionEnd::kFault: text = QT_TRANSLATE_NOOP("exo::ui::SessionEnd", "fault"); break;
     case SessionEnd::kAborted: text = QT_TRANSLATE_NOOP("exo::ui::SessionEnd", "aborted"); break;
     case SessionEnd::kInterrupted:

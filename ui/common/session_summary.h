@@ -13,14 +13,15 @@
 
 namespace exo::ui {
 
-/// How a session ended, as the clinician reads it. The database keeps completed / aborted /
-/// interrupted; the events tell an emergency stop, a fall or an operator stop apart.
+/// How a session ended, as the clinician reads it. The database keeps completed / fell / aborted /
+/// interrupted; for an aborted one the events tell an emergency stop, a fault or an operator stop
+/// apart (and a fall, for a session stored before 'fell' existed).
 enum class SessionEnd {
   kPlanned, kRunning, kCompleted, kStopped, kEmergencyStopped, kFallen, kFault, kAborted,
   kInterrupted
 };
 
-/// Translated text of `end` ("emergency stop", "fallen", ...).
+/// Translated text of `end` ("emergency stop", "fell", ...).
 QString sessionEndText(SessionEnd end);
 
 /// A stored session with what the lists show.

@@ -10,6 +10,7 @@
 #include <QScrollArea>
 #include <QSortFilterProxyModel>
 #include <QSplitter>
+#include <QTabWidget>
 #include <QTableView>
 #include <QVBoxLayout>
 
@@ -18,6 +19,8 @@
 #include "ui/common/user_message.h"
 #include "ui/patients/patient_form.h"
 #include "ui/patients/patient_table_model.h"
+#include "ui/patients/progress_view.h"
+#include "ui/report/patient_progress.h"
 #include "ui/patients/session_history_model.h"
 #include "ui/settings/ui_settings.h"
 
@@ -91,7 +94,13 @@ PatientsScreen::PatientsScreen(UiContext& context, QWidget* parent)
   rightLayout->addLayout(buttons);
   rightLayout->addWidget(status_);
   rightLayout->addWidget(historyTitle_);
-  rightLayout->addWidget(historyView_, 2);
+  // the sessions as a list, and their figures over time
+  progress_ = new ProgressView;
+  auto* tabs = new QTabWidget;
+  tabs->setObjectName(QStringLiteral("patientHistoryTabs"));
+  tabs->addTab(historyView_, tr("Sessions"));
+  tabs->addTab(progress_, tr("Progress"));
+  rightLayout->addWidget(tabs, 2);
 
   auto* split = new QSplitter;
   split->addWidget(left);
@@ -151,6 +160,7 @@ void PatientsScreen::refreshHistory() {
   startSession_->setEnabled(id.has_value());
   if (!id) {
     history_->setSessions({});
+    progress_->setProgress({});
     historyTitle_->setText(tr("Sessions: save the patient first."));
     return;
   }
@@ -160,6 +170,7 @@ void PatientsScreen::refreshHistory() {
                               history_->rowCount())
                                .arg(QString::fromStdString(form_->patient().code)));
     historyView_->resizeColumnsToContents();
+    progress_->setProgress(report::loadPatientProgress(context_.db, *id));
   } catch (const std::exception& e) {
     showError(this, tr("Reading the session history"), e);
   }

@@ -1,5 +1,6 @@
 #pragma once
-// Patients screen: searchable list, create and edit with validation, each patient's sessions.
+// Patients screen: searchable list, create and edit with validation, each patient's sessions
+// and their figures over time (the progress tab).
 
 #include <QWidget>
 #include <optional>
@@ -16,6 +17,7 @@ namespace exo::ui {
 
 class PatientForm;
 class PatientTableModel;
+class ProgressView;
 class SessionHistoryModel;
 
 /// The patient register. Reads and writes through the repositories of the UI thread's
@@ -61,6 +63,7 @@ class PatientsScreen : public QWidget {
   QPushButton* startSession_;
   QLabel* historyTitle_;
   QTableView* historyView_;
+  ProgressView* progress_;  ///< the trends of the patient's sessions (issue 20 §3)
   QLabel* status_;
   bool selecting_ = false;
 };

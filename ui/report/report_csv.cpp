@@ -49,10 +49,15 @@ std::string comparisonCsv(const TrialComparison& c, const ReportInfo& info) {
   if (!info.database.empty()) out << "# database: " << info.database << "\n";
   if (!info.generated_at.empty()) out << "# generated: " << info.generated_at << "\n";
   out << "# sessions:";
-  for (const TrialResult& t : c.trials) out << " " << t.session_id << " (" << t.controller << ")";
+  for (const TrialResult& t : c.trials) {
+    out << " " << t.session_id << " (" << t.controller << ", " << t.status << ")";
+  }
   out << "\n# values: mean and sample sd over trials (force_response: over all episodes)\n";
   out << "# DTW: " << dtwWindowText(c) << "\n";
-  out << "# support domain k %: ZMP inside the support polygon scaled by k/100 about its centre\n";
+  out << "# table11 support domain k %: ZMP from foot pressure (CoP) inside the hull of the loaded "
+         "soles scaled by k/100 about its centroid\n";
+  out << "# cart_table_zmp support polygon k %: cart-table ZMP inside the hull of the loaded "
+         "contacts scaled by k/100 about its centroid (a balance channel, not Table 11)\n";
   out << "section,metric,unit";
   for (const ControllerSummary& s : c.controllers) {
     out << "," << Field(s.controller + " mean") << "," << Field(s.controller + " sd") << ","
@@ -77,6 +82,10 @@ std::string comparisonCsv(const TrialComparison& c, const ReportInfo& info) {
   for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
     row("table11", "support_domain_" + std::to_string(kSupportLevels[k]), "%",
         [k](const ControllerSummary& s) { return s.support_pct[k]; });
+  }
+  for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
+    row("cart_table_zmp", "support_polygon_" + std::to_string(kSupportLevels[k]), "%",
+        [k](const ControllerSummary& s) { return s.cart_table_support_pct[k]; });
   }
   std::string span = "dtw_span";
   if (c.options.dtw_span) {

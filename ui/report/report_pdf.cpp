@@ -14,12 +14,14 @@
 #include <stdexcept>
 
 #include "core/gait/joints.h"
+#include "core/geometry/sole_support.h"
 #include "ui/report/plot_painter.h"
 
 namespace exo::report {
 namespace {
 
-// the paper's Table 11 (hardware, Test 2), % of ZMP samples per support-domain level
+// the paper's Table 11 (hardware, Test 2, from foot pressure), % of ZMP samples per support-domain
+// level
 struct PaperColumn {
   const char* controller;
   double pct[5];
@@ -143,7 +145,7 @@ void SummaryPage(Page& pg, const TrialComparison& c, const ReportInfo& info) {
   const std::size_t n = c.controllers.size();
   pg.heading(QCoreApplication::translate(
                  "ReportPdf",
-                 "Balance: proportion of ZMP samples in the support domain (Table 11 layout, %)"),
+                 "Balance (Table 11): ZMP from foot pressure (CoP) in the support domain, %"),
              1.05);
   std::vector<QStringList> rows;
   for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
@@ -156,9 +158,29 @@ void SummaryPage(Page& pg, const TrialComparison& c, const ReportInfo& info) {
            ControllerHeader(c, QCoreApplication::translate("ReportPdf", "Support domain")), rows);
   pg.text(QCoreApplication::translate(
               "ReportPdf",
-              "Mean ± sample sd over trials. A sample counts in the k % domain when its "
-              "cart-table ZMP lies inside the support polygon scaled by k/100 about its "
-              "centroid; samples without foot contact count as outside."),
+              "Mean ± sample sd over trials. A sample counts in the k % domain when the centre "
+              "of pressure of the sole pressure lies inside the hull of the loaded soles (each "
+              "carrying at least %1 % of the load on both) scaled by k/100 about its centroid; "
+              "samples without a loaded sole count as outside. Trials recorded before foot "
+              "pressure was stored are left out (–).")
+              .arg(100 * kSoleLoadShare, 0, 'f', 0),
+          QColor(70, 70, 70));
+  rows.clear();
+  for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
+    QStringList r{
+        QCoreApplication::translate("ReportPdf", "%1 % support polygon").arg(kSupportLevels[k])};
+    for (const ControllerSummary& s : c.controllers) r << Fmt(s.cart_table_support_pct[k], 1);
+    rows.push_back(r);
+  }
+  pg.heading(QCoreApplication::translate(
+                 "ReportPdf", "Cart-table ZMP in the contact polygon (a balance channel, not Table 11), %"),
+             1.0);
+  pg.table(Columns(170, std::min(130.0, (pg.width() - 170) / std::max<std::size_t>(n, 1)), n),
+           ControllerHeader(c, QCoreApplication::translate("ReportPdf", "Support polygon")), rows);
+  pg.text(QCoreApplication::translate(
+              "ReportPdf",
+              "The cart-table ZMP (centre of mass and its acceleration) inside the hull of the "
+              "loaded ground contacts scaled by k/100 about its centroid."),
           QColor(70, 70, 70));
   rows.clear();
   for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
@@ -212,7 +234,7 @@ void SummaryPage(Page& pg, const TrialComparison& c, const ReportInfo& info) {
     rows.push_back(
         {QString::number(t.session_id), Q(t.controller), Q(t.protocol),
          QString::number(t.body_weight_support_pct, 'f', 0), QString::number(t.seed),
-         Q(t.status) + (t.fell ? QCoreApplication::translate("ReportPdf", ", fell") : QString()),
+         Q(t.status),
          QString::number(m.duration_s, 'f', 2), QString::number(m.support_pct[4], 'f', 1),
          QString::number(m.peak_force_n, 'f', 1)});
     if (pg.y() > pg.height() - 40) break;
@@ -225,7 +247,7 @@ void SummaryPage(Page& pg, const TrialComparison& c, const ReportInfo& info) {
             QCoreApplication::translate("ReportPdf", "seed"),
             QCoreApplication::translate("ReportPdf", "status"),
             QCoreApplication::translate("ReportPdf", "length s"),
-            QCoreApplication::translate("ReportPdf", "in 100 %"),
+            QCoreApplication::translate("ReportPdf", "CoP in 100 %"),
             QCoreApplication::translate("ReportPdf", "peak N")},
            rows);
 }
@@ -429,7 +451,7 @@ void ForcePage(QPainter& p, Page& pg, const TrialComparison& c) {
 
 void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
   pg.heading(QCoreApplication::translate("ReportPdf",
-                                         "ZMP and the support-polygon centre, seen from above"),
+                                         "Cart-table ZMP and the support-polygon centre, seen from above"),
              1.05);
   pg.text(QCoreApplication::translate(
               "ReportPdf",
@@ -451,7 +473,7 @@ void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
     centre.label = QCoreApplication::translate("ReportPdf", "support centre");
     centre.colour = QColor(110, 110, 110);
     centre.dots = true;
-    zmp.label = QCoreApplication::translate("ReportPdf", "ZMP");
+    zmp.label = QCoreApplication::translate("ReportPdf", "cart-table ZMP");
     zmp.colour = colour;
     inside.label = QCoreApplication::translate("ReportPdf", "ZMP − centre, inside");
     inside.colour = colour;
@@ -468,7 +490,7 @@ void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
       (x.zmp_inside() ? inside : outside).points.push_back(d);
     }
     world.series = {centre, zmp};
-    rel.title = QCoreApplication::translate("ReportPdf", "ZMP relative to the centre");
+    rel.title = QCoreApplication::translate("ReportPdf", "cart-table ZMP relative to the centre");
     rel.x_label = QCoreApplication::translate("ReportPdf", "Δx, m");
     rel.y_label = QCoreApplication::translate("ReportPdf", "Δy, m");
     rel.series = {outside, inside};
@@ -480,38 +502,45 @@ void ZmpPage(QPainter& p, Page& pg, const TrialComparison& c) {
   }
 }
 
-// the ZMP gauge and the balance state b over time, one trial per controller
+// the support-domain gauges (Table 11's CoP and the cart-table ZMP) and the balance state b over
+// time, one trial per controller
 void GaugeAndBalancePage(QPainter& p, Page& pg, const TrialComparison& c) {
-  pg.heading(QCoreApplication::translate("ReportPdf", "Support-domain gauge and balance state over time"), 1.05);
+  pg.heading(QCoreApplication::translate("ReportPdf", "Support-domain gauges and balance state over time"), 1.05);
   pg.text(QCoreApplication::translate(
               "ReportPdf",
-              "The smallest k/100 whose scaled polygon holds the ZMP (≤ 1: inside the "
-              "polygon; no contact: off the scale). The dotted lines are Table 11's "
-              "levels 0.2 … 1.0."),
+              "The smallest k/100 whose scaled domain holds the point (≤ 1: inside; no "
+              "support: off the scale). The dotted lines are Table 11's levels 0.2 … 1.0."),
           QColor(70, 70, 70));
-  PlotSpec spec;
-  spec.title = QCoreApplication::translate("ReportPdf",
-                                           "ZMP support-domain gauge (one trial per controller)");
-  spec.x_label = QCoreApplication::translate("ReportPdf", "time, s");
-  spec.y_label = QCoreApplication::translate("ReportPdf", "gauge (k/100)");
-  for (int k : kSupportLevels) {
-    spec.lines.push_back({k / 100.0, QStringLiteral("%1 %").arg(k), QColor(120, 120, 120), Qt::DotLine});
-  }
   double t0 = INFINITY, t1 = -INFINITY;
-  for (std::size_t i = 0; i < c.controllers.size(); ++i) {
-    const TrialResult* t = c.plotTrial(c.controllers[i].controller);
-    spec.series.push_back(Series(*t, TrialLabel(*t), controllerColour(t->controller, static_cast<int>(i)),
-                                 [](const Sample& x) {
-                                   return std::isfinite(x.zmp_support_scale)
-                                              ? std::min(x.zmp_support_scale, 2.5)
-                                              : NAN;
-                                 }));
+  for (const ControllerSummary& s : c.controllers) {
+    const TrialResult* t = c.plotTrial(s.controller);
     t0 = std::min(t0, t->samples.front().time_s);
     t1 = std::max(t1, t->samples.back().time_s);
   }
-  spec.range = QRectF(t0, 0, std::max(t1 - t0, 0.1), 2.5);
-  const double h = std::min(pg.height() - pg.y(), pg.height() * 0.45);
-  drawPlot(p, QRectF(0, pg.y(), pg.width(), h), spec);
+  const double h = std::min(pg.height() - pg.y(), pg.height() * 0.3);
+  const auto gauge = [&](const QString& title, double Sample::*scale, double top) {
+    PlotSpec spec;
+    spec.title = title;
+    spec.x_label = QCoreApplication::translate("ReportPdf", "time, s");
+    spec.y_label = QCoreApplication::translate("ReportPdf", "gauge (k/100)");
+    for (int k : kSupportLevels) {
+      spec.lines.push_back({k / 100.0, QStringLiteral("%1 %").arg(k), QColor(120, 120, 120), Qt::DotLine});
+    }
+    for (std::size_t i = 0; i < c.controllers.size(); ++i) {
+      const TrialResult* t = c.plotTrial(c.controllers[i].controller);
+      spec.series.push_back(Series(*t, TrialLabel(*t), controllerColour(t->controller, static_cast<int>(i)),
+                                   [scale](const Sample& x) {
+                                     return std::isfinite(x.*scale) ? std::min(x.*scale, 2.5) : NAN;
+                                   }));
+    }
+    spec.range = QRectF(t0, 0, std::max(t1 - t0, 0.1), 2.5);
+    drawPlot(p, QRectF(0, top, pg.width(), h - 6), spec);
+  };
+  gauge(QCoreApplication::translate("ReportPdf",
+                                    "Table 11: ZMP from foot pressure (CoP) in the loaded soles"),
+        &Sample::cop_support_scale, pg.y());
+  gauge(QCoreApplication::translate("ReportPdf", "Cart-table ZMP in the contact polygon"),
+        &Sample::zmp_support_scale, pg.y() + h);
 
   // the balance state over time (the paper's Figures 9-10): one band per controller
   PlotSpec b;
@@ -526,7 +555,7 @@ void GaugeAndBalancePage(QPainter& p, Page& pg, const TrialComparison& c) {
                               [band](const Sample& x) { return band + (x.balanced() ? 1.0 : 0.0); }));
   }
   b.range = QRectF(t0, -0.25, std::max(t1 - t0, 0.1), 1.5 * static_cast<double>(n));
-  drawPlot(p, QRectF(0, pg.y() + h + 12, pg.width(), std::min(pg.height() - pg.y() - h - 12, pg.height() * 0.4)), b);
+  drawPlot(p, QRectF(0, pg.y() + 2 * h + 6, pg.width(), std::min(pg.height() - pg.y() - 2 * h - 6, pg.height() * 0.3)), b);
 }
 
 }  // namespace

@@ -74,6 +74,8 @@ TrialComparison compareTrials(std::vector<TrialInput> inputs, const MetricsOptio
     t.seed = in.seed;
     t.fell = in.fell;
     t.metrics = ComputeMetrics(in.samples, options);
+    t.foot_pressure = std::any_of(in.samples.begin(), in.samples.end(),
+                                  [](const Sample& x) { return !std::isnan(x.cop_support_scale); });
     if (options.dtw_span && !in.samples.empty()) {
       // one control period of slack: the last tick may fall just short of t1
       const double dt = in.samples.size() > 1 ? in.samples[1].time_s - in.samples[0].time_s : 0;
@@ -102,7 +104,7 @@ TrialComparison compareTrials(std::vector<TrialInput> inputs, const MetricsOptio
     ControllerSummary s;
     s.controller = name;
     std::vector<double> duration, distance, imbalance, peak, above, r_peak, r_settle, r_impulse;
-    std::array<std::vector<double>, kSupportLevels.size()> support;
+    std::array<std::vector<double>, kSupportLevels.size()> support, cart_table_support;
     std::array<std::vector<double>, kExoJointCount> tracking, dtw, dtw_per, dtw_span;
     for (const TrialResult& t : c.trials) {
       if (t.controller != name) continue;
@@ -115,7 +117,8 @@ TrialComparison compareTrials(std::vector<TrialInput> inputs, const MetricsOptio
       peak.push_back(m.peak_force_n);
       above.push_back(m.above_threshold_s);
       for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
-        support[k].push_back(m.samples > 0 ? m.support_pct[k] : NAN);
+        support[k].push_back(m.samples > 0 && t.foot_pressure ? m.support_pct[k] : NAN);
+        cart_table_support[k].push_back(m.samples > 0 ? m.cart_table_support_pct[k] : NAN);
       }
       for (std::size_t e = 0; e < kExoJointCount; ++e) {
         tracking[e].push_back(m.samples > 0 ? m.tracking_error_rad[e] : NAN);
@@ -140,7 +143,10 @@ TrialComparison compareTrials(std::vector<TrialInput> inputs, const MetricsOptio
     s.imbalance_pct = summarise(imbalance);
     s.session_peak_force_n = summarise(peak);
     s.session_above_threshold_s = summarise(above);
-    for (std::size_t k = 0; k < kSupportLevels.size(); ++k) s.support_pct[k] = summarise(support[k]);
+    for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
+      s.support_pct[k] = summarise(support[k]);
+      s.cart_table_support_pct[k] = summarise(cart_table_support[k]);
+    }
     for (std::size_t e = 0; e < kExoJointCount; ++e) {
       s.tracking_error_rad[e] = summarise(tracking[e]);
       s.dtw_rad[e] = summarise(dtw[e]);

@@ -51,6 +51,9 @@ struct TrialResult {
   /// true when the samples reach the end of the DTW span (shorter trials are left out of the
   /// span DTW: a distance over fewer samples is not comparable)
   bool covers_span = false;
+  /// true when the samples carry the CoP's support scale (Table 11 on foot pressure; sessions
+  /// recorded before schema 4 do not)
+  bool foot_pressure = false;
   SessionMetrics metrics;
   std::vector<Sample> samples;
 };
@@ -61,7 +64,11 @@ struct ControllerSummary {
   std::vector<int64_t> sessions;  ///< its trials, in input order
   int falls = 0;                  ///< trials that ended with a fall
   Stat duration_s, distance_m, imbalance_pct;
-  std::array<Stat, kSupportLevels.size()> support_pct;  ///< Table 11 rows, %
+  /// Table 11 rows, %: the CoP of the sole pressure in the loaded soles' domain (trials
+  /// recorded before schema 4 have no foot-pressure record and are left out: n counts the rest)
+  std::array<Stat, kSupportLevels.size()> support_pct;
+  /// the same rows for the cart-table ZMP in the contact polygon (a balance channel), %
+  std::array<Stat, kSupportLevels.size()> cart_table_support_pct;
   std::array<Stat, kExoJointCount> tracking_error_rad;  ///< mean |q − q̂|, rad
   std::array<Stat, kExoJointCount> dtw_rad;             ///< whole session, rad
   std::array<Stat, kExoJointCount> dtw_per_sample_rad;  ///< whole session / samples, rad

@@ -39,6 +39,7 @@ std::vector<TrialInput> loadTrials(const Database& db, const std::vector<int64_t
       throw std::invalid_argument("session " + std::to_string(id) + " (" + t.status +
                                   ") has no samples to report");
     }
+    t.fell = s->status == SessionStatus::kFell;
     for (const SessionEvent& e : samples.ReadEvents(id)) t.fell |= e.type == EventType::kFall;
     trials.push_back(std::move(t));
   }

@@ -35,7 +35,7 @@ struct SessionRequest {
 struct SessionResult {
   int64_t session_id = 0;
   SessionOutcome outcome = SessionOutcome::kRunning;
-  SessionStatus status = SessionStatus::kRunning;  ///< as stored (completed or aborted)
+  SessionStatus status = SessionStatus::kRunning;  ///< as stored (completed, fell or aborted)
   double seconds = 0;                              ///< session time reached, s
   uint64_t ticks = 0, overruns = 0, sink_overflows = 0;
   int64_t samples_written = 0, dropped_samples = 0;

@@ -71,6 +71,14 @@ class ReportOutputTest : public QObject {
     for (int k : {40, 60, 80, 100}) {
       QCOMPARE(lines.filter(QString("table11,support_domain_%1,%,").arg(k)).size(), 1);
     }
+    // the cart-table ZMP's shares are their own section: position's first 10 / 20 of 60
+    // samples lie in its 100 % polygon (report_samples.h), none in the 20 %
+    for (int k : {20, 40, 60, 80, 100}) {
+      QCOMPARE(lines.filter(QString("cart_table_zmp,support_polygon_%1,%,").arg(k)).size(), 1);
+    }
+    const QStringList ct = lines.filter("cart_table_zmp,support_polygon_100,").value(0).split(',');
+    QVERIFY2(std::abs(ct.value(3).toDouble() - 25.0) < 1e-3, qPrintable(ct.join(',')));
+    QCOMPARE(lines.filter("cart_table_zmp,support_polygon_20,").value(0).split(',').value(3).toDouble(), 0.0);
     for (const char* section : {"dtw_session,left_hip,rad,", "dtw_session_per_sample,right_knee,rad,",
                                 "dtw_span_0.2_0.8s,left_hip,rad,", "tracking_error,left_knee,rad,",
                                 "force_response,peak,N,", "force_response,time_to_below_10N,s,",
@@ -110,7 +118,9 @@ class ReportOutputTest : public QObject {
     // headings, table headers, the joint table (QT_TRANSLATE_NOOP), plot titles, axes, legends
     for (const char* s : {"Trials", "Support domain", "Joint", "Right hip", "Left knee",
                           "%1 % support domain", "Whole trial", "time, s", "|F|, N", "reference",
-                          "%1 (session %2%3)", "Support-domain gauge and balance state over time",
+                          "%1 (session %2%3)", "Support-domain gauges and balance state over time",
+                          "Table 11: ZMP from foot pressure (CoP) in the loaded soles",
+                          "Cart-table ZMP in the contact polygon",
                           "Balance state b over time (Figures 9–10)"}) {
       QVERIFY2(translator.asked.contains(QString::fromUtf8(s)), s);
     }

@@ -32,8 +32,11 @@ inline report::TrialInput SyntheticTrial(int64_t id, const std::string& controll
       s.command[e] = s.q_ref[e];
     }
     s.support_points = 4;
-    s.zmp_support_scale = i < inside_20 ? 0.1 : (i < inside_20 + inside_100 ? 0.9 : 1.5);
-    if (s.zmp_support_scale <= 1) s.flags |= kSampleBalanced | kSampleZmpInside;
+    // Table 11 (the CoP): inside_20 samples in the 20 % domain, inside_100 more in the 100 %;
+    // the cart-table ZMP: the first inside_20 in the 100 % polygon only, none in the 20 %
+    s.cop_support_scale = i < inside_20 ? 0.1 : (i < inside_20 + inside_100 ? 0.9 : 1.5);
+    s.zmp_support_scale = i < inside_20 ? 0.9 : 1.5;
+    if (s.cop_support_scale <= 1) s.flags |= kSampleBalanced | kSampleZmpInside;
     s.zmp = {0.01 * i, 0.0};
     s.support_centre = {0.01 * i, 0.01};
     s.pelvis_x_m = 0.02 * i;

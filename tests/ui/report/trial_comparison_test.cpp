@@ -31,6 +31,22 @@ class TrialComparisonTest : public QObject {
     QVERIFY(std::isnan(summarise({}).mean));
   }
 
+  // a trial recorded before the samples held the CoP's scale (schema 4) has no Table 11 on
+  // foot pressure: it is left out of support_pct (n), but its cart-table ZMP's shares count
+  void trialsWithoutFootPressureAreLeftOutOfTableEleven() {
+    std::vector<exo::report::TrialInput> in;
+    in.push_back(SyntheticTrial(1, "position", 50, 10, 20, 0.1));
+    in.push_back(SyntheticTrial(2, "position", 50, 20, 10, 0.2));
+    for (exo::Sample& s : in[1].samples) s.cop_support_scale = NAN;
+    const auto c = compareTrials(std::move(in), exo::MetricsOptions{});
+    QVERIFY(c.trials[0].foot_pressure && !c.trials[1].foot_pressure);
+    const auto& p = c.controllers[0];
+    QCOMPARE(p.support_pct[0].n, 1);
+    QVERIFY(std::abs(p.support_pct[0].mean - 20) < 1e-9);
+    QCOMPARE(p.cart_table_support_pct[4].n, 2);
+    QVERIFY(std::abs(p.cart_table_support_pct[4].mean - 30) < 1e-9);
+  }
+
   void groupsByControllerInThePapersOrder() {
     std::vector<exo::report::TrialInput> in;
     in.push_back(SyntheticTrial(7, "admittance", 50, 5, 5, 0.3, true));
@@ -68,6 +84,11 @@ class TrialComparisonTest : public QObject {
     QVERIFY(std::abs(a.support_pct[0].mean - 10) < 1e-9);
     QVERIFY(std::abs(a.support_pct[4].mean - 20) < 1e-9);
     QCOMPARE(a.support_pct[4].n, 1);
+    // the cart-table ZMP's shares are their own rows: position's trials have 10 and 20 of 50
+    // samples in the 100 % polygon, none in the 20 %
+    QCOMPARE(p.cart_table_support_pct[0].mean, 0.0);
+    QVERIFY(std::abs(p.cart_table_support_pct[4].mean - 30) < 1e-9);
+    QCOMPARE(p.cart_table_support_pct[4].n, 2);
 
     // force response: one episode per trial, peak 40 N, settled 0.15 s after the start
     QCOMPARE(p.episodes, 2);

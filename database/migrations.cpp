@@ -240,11 +240,43 @@ UPDATE metrics SET name = 'cart_table_' || name WHERE name GLOB 'support_pct_*';
 ALTER TABLE samples ADD COLUMN cop_support_scale REAL;
 )sql";
 
-constexpr std::array<Migration, 4> kMigrations = {{
+// v5: exports are audited (issue 20 §4): the audit log's action may be 'export' (who exported
+// which session, pseudonymised or identified, to which file). The CHECK cannot change in place,
+// so the table is rebuilt with its rows, index and append-only triggers; its own triggers go
+// with the old table before its rows could be deleted.
+constexpr std::string_view kV5 = R"sql(
+CREATE TABLE audit_log_v5 (
+  id INTEGER PRIMARY KEY,
+  at_utc TEXT NOT NULL,
+  who TEXT NOT NULL,
+  table_name TEXT NOT NULL,
+  row_id INTEGER NOT NULL,
+  action TEXT NOT NULL CHECK (action IN ('insert', 'update', 'delete', 'export')),
+  change TEXT NOT NULL
+) STRICT;
+INSERT INTO audit_log_v5 (id, at_utc, who, table_name, row_id, action, change)
+SELECT id, at_utc, who, table_name, row_id, action, change FROM audit_log ORDER BY id;
+DROP TRIGGER audit_log_no_update;
+DROP TRIGGER audit_log_no_delete;
+DROP TABLE audit_log;
+ALTER TABLE audit_log_v5 RENAME TO audit_log;
+CREATE INDEX audit_log_row ON audit_log (table_name, row_id);
+CREATE TRIGGER audit_log_no_update BEFORE UPDATE ON audit_log
+BEGIN
+  SELECT RAISE(ABORT, 'audit_log is append-only: UPDATE refused');
+END;
+CREATE TRIGGER audit_log_no_delete BEFORE DELETE ON audit_log
+BEGIN
+  SELECT RAISE(ABORT, 'audit_log is append-only: DELETE refused');
+END;
+)sql";
+
+constexpr std::array<Migration, 5> kMigrations = {{
     {1, "patients, protocols, perturbation events, audit log", kV1},
     {2, "sessions, session parameters, samples, events, metrics", kV2},
     {3, "session status 'fell'; sessions that ended with a fall marked so", kV3},
     {4, "samples' CoP support scale; stored support_pct_* labelled as the cart-table ZMP's", kV4},
+    {5, "audit log action 'export'", kV5},
 }};
 
 }  // namespace

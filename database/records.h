@@ -134,7 +134,7 @@ struct AuditEntry {
   std::string who;
   std::string table_name;  ///< "patients", "protocols", "sessions"
   int64_t row_id = 0;
-  std::string action;  ///< "insert" | "update" | "delete"
+  std::string action;  ///< "insert" | "update" | "delete" | "export" (a file written)
   std::string change;  ///< short human-readable description of what changed
 };
 

@@ -7,9 +7,9 @@
 
 namespace exo::cli {
 
-/// patient add | list
+/// patient add | edit | list | show
 int PatientCommand(const std::vector<std::string>& args);
-/// protocol import | list
+/// protocol import | list | show
 int ProtocolCommand(const std::vector<std::string>& args);
 /// session run | list | show
 int SessionCommand(const std::vector<std::string>& args);
@@ -17,5 +17,9 @@ int SessionCommand(const std::vector<std::string>& args);
 int ReportCommand(const std::vector<std::string>& args);
 /// export: one session's samples, events, metrics and parameters as CSV or JSON
 int ExportCommand(const std::vector<std::string>& args);
+/// import BUNDLE.json: a session bundle of `export --format json` into this database
+int ImportCommand(const std::vector<std::string>& args);
+/// dtw A B: the DTW distance of two series (core/metrics/dtw.h)
+int DtwCommand(const std::vector<std::string>& args);
 
 }  // namespace exo::cli

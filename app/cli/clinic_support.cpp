@@ -2,10 +2,16 @@
 
 #include "ui/records/protocol_rows.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 
+#include "database/database_location.h"
 #include "database/patient_repository.h"
 #include "database/session_repository.h"
 #include "database/validation.h"
@@ -31,6 +37,13 @@ std::unique_ptr<Database> OpenDatabase(const Args& args, bool may_create) {
   if (exists && std::filesystem::is_directory(*path, ec)) {
     throw UsageError("database '" + *path + "' is a directory, not a file");
   }
+  if (!exists && may_create) {
+    try {
+      if (*path == DefaultDatabasePath()) CreateDatabaseDirectory(*path);
+    } catch (const DatabaseError& e) {
+      throw UsageError(e.what());
+    }
+  }
   if (!exists) {
     const std::filesystem::path parent = std::filesystem::path(*path).parent_path();
     if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
@@ -43,6 +56,14 @@ std::unique_ptr<Database> OpenDatabase(const Args& args, bool may_create) {
   } catch (const DatabaseError& e) {
     throw UsageError(e.what());
   }
+}
+
+void CreateOwnerOnlyFile(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  if (fd < 0) throw UsageError("cannot write '" + path.string() + "': " + std::strerror(errno));
+  const bool ok = ::fchmod(fd, 0600) == 0;  // an existing file keeps its mode otherwise
+  ::close(fd);
+  if (!ok) throw UsageError("cannot make '" + path.string() + "' owner-only: " + std::strerror(errno));
 }
 
 std::string Actor(const Args& args) {

@@ -4,6 +4,7 @@
 // with user input becomes a UsageError (exit code 2) that names it, before anything is written.
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,10 +18,16 @@
 
 namespace exo::cli {
 
-/// The database named by --db. `may_create`: a missing file is created (patient add, protocol
-/// import); otherwise a missing file is a UsageError. A file that is not an ExoBalance
-/// database (or a newer one) is a UsageError naming it. Also a UsageError when --db is absent.
+/// The database named by --db (RunProgram puts DefaultDatabasePath() there when it is not given).
+/// `may_create`: a missing file is created owner-only (patient add, protocol import), and so are
+/// the missing directories of the default path; otherwise a missing file is a UsageError. A file
+/// that is not an ExoBalance database (or a newer one) is a UsageError naming it. Also a
+/// UsageError when --db is absent.
 std::unique_ptr<Database> OpenDatabase(const Args& args, bool may_create);
+
+/// Creates (or truncates) `path` as an empty file readable and writable by its owner only (0600),
+/// for exports of patient data. UsageError naming the file when it cannot be created.
+void CreateOwnerOnlyFile(const std::filesystem::path& path);
 
 /// The audit actor: --by, else $USER, else "exobalance-cli". UsageError when --by is blank.
 std::string Actor(const Args& args);

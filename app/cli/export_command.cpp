@@ -1,14 +1,22 @@
-// exobalance-cli export --db FILE --session N --format csv|json [--degrees] --out FILE
+// exobalance-cli export --session N --format csv|json|mot --out FILE [--degrees] [--identified]
+//     [--by WHO] [--db FILE]
 //
 // CSV: OUT holds the samples (one header row naming each column with its unit, then one row
 // per sample); the events, metrics and parameters go next to it into OUT's stem + ".events.csv",
-// ".metrics.csv", ".params.csv". JSON: one object {"session", "params", "columns" (names in
-// table order), "units", "samples" (column name -> array), "events", "metrics"}. SI units; joint angles (q, q_ref, command) and
-// rad-valued metrics in degrees only with --degrees. Angles are in the model convention of
-// core/gait/joints.h (hip_y > 0 extension, knee_y > 0 flexion). Everything is written to
-// temporary files first and renamed at the end: an error leaves no output behind.
+// ".metrics.csv", ".params.csv". JSON: the session bundle of session_bundle.h {"format",
+// "session", "params", "columns" (names in table order), "units", "samples" (column name ->
+// array), "ticks", "flags", "events", "metrics", "identified", "patient", "protocol"}, which
+// `import` reads. SI units; joint angles (q, q_ref, command) and rad-valued metrics in degrees
+// only with --degrees. Angles are in the model convention of core/gait/joints.h (hip_y > 0
+// extension, knee_y > 0 flexion). MOT: the measured exoskeleton angles as an OpenSim motion file
+// (degrees, gait2392's coordinates and signs, core/gait/opensim_coordinates.h).
+//
+// Pseudonymised unless --identified: the patient appears by code (with the clinical fields sex,
+// height, weight, segment lengths, diagnosis, affected side); --identified adds name, birth year
+// and the patient's notes. Every export is written to the audit log (who, which session, format,
+// identified or not, file). Files are created owner-only (0600), written to temporary files
+// first and renamed at the end: an error leaves no output behind.
 
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,7 +26,11 @@
 
 #include "app/cli/clinic_commands.h"
 #include "app/cli/clinic_support.h"
+#include "app/cli/command_table.h"
 #include "app/cli/session_backend.h"
+#include "app/cli/session_bundle.h"
+#include "core/gait/opensim_coordinates.h"
+#include "database/audit_log.h"
 #include "database/metric_repository.h"
 #include "database/patient_repository.h"
 #include "database/protocol_repository.h"
@@ -26,86 +38,6 @@
 
 namespace exo::cli {
 namespace {
-
-struct Column {
-  std::string name;  // includes the unit suffix
-  std::string unit;
-  std::function<double(const Sample&)> value;
-  std::function<std::string(const Sample&)> text;  // set for non-numeric columns
-};
-
-const char* ForceLegName(ForceLeg leg) {
-  switch (leg) {
-    case ForceLeg::kNone: return "none";
-    case ForceLeg::kRightThigh: return "right_thigh";
-    case ForceLeg::kLeftThigh: return "left_thigh";
-    case ForceLeg::kRightShank: return "right_shank";
-    case ForceLeg::kLeftShank: return "left_shank";
-  }
-  return "none";
-}
-
-std::vector<Column> SampleColumns(bool degrees) {
-  const double a = degrees ? 180.0 / std::numbers::pi : 1.0;
-  const std::string au = degrees ? "deg" : "rad";
-  std::vector<Column> c;
-  c.push_back({"time_s", "s", [](const Sample& s) { return s.time_s; }, {}});
-  c.push_back({"phase", "1", [](const Sample& s) { return s.phase; }, {}});
-  const std::pair<const char*, std::array<double, kExoJointCount> Sample::*> angles[] = {
-      {"q", &Sample::q}, {"q_ref", &Sample::q_ref}, {"command", &Sample::command}};
-  for (const auto& [prefix, member] : angles) {
-    for (std::size_t e = 0; e < kExoJointCount; ++e) {
-      c.push_back({std::string(prefix) + "_" + std::string(kExoJointKeys[e]) + "_" + au, au,
-                   [member, e, a](const Sample& s) { return (s.*member)[e] * a; }, {}});
-    }
-  }
-  const std::pair<const char*, std::array<double, 2> Sample::*> points[] = {
-      {"zmp", &Sample::zmp}, {"cop", &Sample::cop}, {"support_centre", &Sample::support_centre}};
-  for (const auto& [prefix, member] : points) {
-    for (int k = 0; k < 2; ++k) {
-      c.push_back({std::string(prefix) + (k == 0 ? "_x_m" : "_y_m"), "m",
-                   [member, k](const Sample& s) { return (s.*member)[k]; }, {}});
-    }
-  }
-  c.push_back({"zmp_support_scale", "1", [](const Sample& s) { return s.zmp_support_scale; }, {}});
-  c.push_back({"zmp_margin_m", "m", [](const Sample& s) { return s.zmp_margin_m; }, {}});
-  c.push_back({"xcom_margin_m", "m", [](const Sample& s) { return s.xcom_margin_m; }, {}});
-  c.push_back({"support_points", "count",
-               [](const Sample& s) { return static_cast<double>(s.support_points); }, {}});
-  c.push_back({"pelvis_x_m", "m", [](const Sample& s) { return s.pelvis_x_m; }, {}});
-  c.push_back({"pelvis_z_m", "m", [](const Sample& s) { return s.pelvis_z_m; }, {}});
-  const char* axes[] = {"force_x_n", "force_y_n", "force_z_n"};
-  for (int k = 0; k < 3; ++k) {
-    c.push_back({axes[k], "N", [k](const Sample& s) { return s.force[k]; }, {}});
-  }
-  c.push_back({"force_n", "N", [](const Sample& s) { return s.force_n; }, {}});
-  c.push_back({"force_leg", "segment", {},
-               [](const Sample& s) { return std::string(ForceLegName(s.force_leg)); }});
-  const std::pair<const char*, uint32_t> flags[] = {
-      {"balanced", kSampleBalanced},   {"zmp_inside", kSampleZmpInside},
-      {"perturbed", kSamplePerturbed},
-      {"fallen", kSampleFallen},       {"abnormal", kSampleAbnormal},
-      {"corrected", kSampleCorrected}, {"safety_hold", kSampleSafetyHold},
-      {"force_above_threshold", kSampleForceAboveThreshold}};
-  for (const auto& [name, bit] : flags) {
-    c.push_back({name, "0/1", [bit](const Sample& s) { return (s.flags & bit) ? 1.0 : 0.0; }, {}});
-  }
-  return c;
-}
-
-std::string Number(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return q + "\"";
-}
 
 struct Param {
   std::string name;
@@ -116,7 +48,7 @@ struct Param {
 std::string ParamText(const nlohmann::json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return v.get<std::string>();
-  if (v.is_number_float()) return Number(v.get<double>());
+  if (v.is_number_float()) return CsvNumber(v.get<double>());
   return v.dump();
 }
 
@@ -125,6 +57,12 @@ class OutputSet {
  public:
   std::ofstream& Open(const std::filesystem::path& path) {
     paths_.push_back(path);
+    try {
+      CreateOwnerOnlyFile(Part(path));
+    } catch (const UsageError&) {
+      Discard();
+      throw;
+    }
     streams_.emplace_back(std::make_unique<std::ofstream>(Part(path), std::ios::binary));
     if (!*streams_.back()) {
       Discard();
@@ -164,19 +102,43 @@ class OutputSet {
   std::vector<std::unique_ptr<std::ofstream>> streams_;
 };
 
+nlohmann::json PatientBundleJson(const Patient& p, bool identified) {
+  nlohmann::json j = PatientJson(p);
+  for (const char* key : {"id", "created_at", "updated_at"}) j.erase(key);
+  if (!identified) {
+    for (const char* key : {"name", "birth_year", "notes"}) j.erase(key);
+  }
+  return j;
+}
+
+// the .mot file: OpenSim's Storage header, then time and the four coordinates in degrees
+void WriteMot(std::ostream& s, int64_t id, const std::vector<Sample>& samples) {
+  const double deg = 180.0 / std::numbers::pi;
+  s << "exobalance session " << id << "\nversion=1\nnRows=" << samples.size()
+    << "\nnColumns=" << 1 + kExoJointCount << "\ninDegrees=yes\nendheader\ntime";
+  for (std::string_view name : kOpenSimCoordinates) s << "\t" << name;
+  s << "\n";
+  for (const Sample& x : samples) {
+    s << CsvNumber(x.time_s);
+    for (std::size_t e = 0; e < kExoJointCount; ++e) {
+      s << "\t" << CsvNumber(deg * OpenSimCoordinate(static_cast<ExoJoint>(e), x.q[e]));
+    }
+    s << "\n";
+  }
+}
+
 }  // namespace
 
 int ExportCommand(const std::vector<std::string>& argv) {
-  const Args args(argv, {"db", "session", "format", "out"}, {"degrees"});
-  if (!args.Has("session")) throw UsageError("--session N is required");
+  const Args args(argv, *FindCommandSpec("export", ""));
   const int64_t id = args.Integer("session", 0, 1, INT64_MAX);
   const std::string format = args.String("format", "");
-  if (format != "csv" && format != "json") {
-    throw UsageError("--format must be csv or json, got '" + format + "'");
+  if (format != "csv" && format != "json" && format != "mot") {
+    throw UsageError("--format must be csv, json or mot, got '" + format + "'");
   }
-  const auto out = args.Optional("out");
-  if (!out || out->empty()) throw UsageError("--out FILE is required");
-  const std::filesystem::path out_path(*out);
+  const std::string out = args.String("out", "");
+  if (out.empty()) throw UsageError("--out FILE is required");
+  const std::filesystem::path out_path(out);
   {
     std::error_code ec;
     const auto parent = out_path.parent_path();
@@ -184,14 +146,21 @@ int ExportCommand(const std::vector<std::string>& argv) {
       throw UsageError("--out: directory '" + parent.string() + "' does not exist");
     }
     if (std::filesystem::is_directory(out_path, ec)) {
-      throw UsageError("--out '" + *out + "' is a directory");
+      throw UsageError("--out '" + out + "' is a directory");
     }
   }
-  const bool degrees = args.Flag("degrees");
+  const bool degrees = args.Flag("degrees") || format == "mot";
+  const bool identified = args.Flag("identified");
+  const std::string who = Actor(args);
   auto db = OpenDatabase(args, /*may_create=*/false);
   const SessionRecord session = RequireSession(*db, id);
   SampleRepository repo(*db);
   const std::vector<Sample> samples = repo.ReadSamples(id);
+  if (format == "mot" && samples.empty()) {
+    throw UsageError("session " + std::to_string(id) + " has no samples: there are no joint angles "
+                     "to write as .mot");
+  }
+  const std::vector<int64_t> ticks = repo.ReadTicks(id);
   const std::vector<SessionEvent> events = repo.ReadEvents(id);
   std::vector<MetricValue> metrics = MetricRepository(*db).Read(id);
   if (degrees) {
@@ -206,16 +175,15 @@ int ExportCommand(const std::vector<std::string>& argv) {
   for (const SessionEvent& e : events) {
     if (e.type == EventType::kInfo && e.code == kRunSettingsEventCode) start_phase = e.value;
   }
-  std::string patient_code, protocol_name;
-  if (session.patient_id) {
-    if (auto p = PatientRepository(*db).Find(*session.patient_id)) patient_code = p->code;
-  }
-  if (session.protocol_id) {
-    if (auto p = ProtocolRepository(*db).Find(*session.protocol_id)) protocol_name = p->name;
-  }
+  std::optional<Patient> patient;
+  std::optional<ProtocolRecord> protocol;
+  if (session.patient_id) patient = PatientRepository(*db).Find(*session.patient_id);
+  if (session.protocol_id) protocol = ProtocolRepository(*db).Find(*session.protocol_id);
+  const std::string patient_code = patient ? patient->code : std::string();
+  const std::string protocol_name = protocol ? protocol->name : std::string();
   const SessionParams& sp = session.params;
   auto opt = [](const auto& o) { return o ? nlohmann::json(*o) : nlohmann::json(); };
-  const std::vector<Param> params = {
+  std::vector<Param> params = {
       {"session_id", session.id, ""},
       {"status", std::string(SessionStatusName(session.status)), ""},
       {"mode", std::string(SessionModeName(sp.mode)), ""},
@@ -242,11 +210,18 @@ int ExportCommand(const std::vector<std::string>& argv) {
       {"dropped_events", session.dropped_events, "count"},
       {"angle_unit", degrees ? "deg" : "rad", ""},
       {"angle_convention", "model (core/gait/joints.h): hip > 0 extension, knee > 0 flexion", ""},
-      {"force_frame", "segment's parent-joint frame, x forward, z up", ""}};
-  const std::vector<Column> columns = SampleColumns(degrees);
+      {"force_frame", "segment's parent-joint frame, x forward, z up", ""},
+      {"identified", identified, ""}};
+  if (identified && patient) {
+    params.push_back({"patient_name", patient->name, ""});
+    params.push_back({"patient_birth_year", patient->birth_year, ""});
+  }
+  const std::vector<SampleColumn> columns = SampleColumns(degrees);
 
   OutputSet files;
-  if (format == "csv") {
+  if (format == "mot") {
+    WriteMot(files.Open(out_path), id, samples);
+  } else if (format == "csv") {
     std::filesystem::path stem = out_path;
     if (stem.extension() == ".csv") stem.replace_extension();
     std::ofstream& s = files.Open(out_path);
@@ -254,20 +229,21 @@ int ExportCommand(const std::vector<std::string>& argv) {
     s << "\n";
     for (const Sample& x : samples) {
       for (std::size_t c = 0; c < columns.size(); ++c) {
-        s << (c ? "," : "") << (columns[c].text ? columns[c].text(x) : Number(columns[c].value(x)));
+        s << (c ? "," : "")
+          << (columns[c].text ? columns[c].text(x) : CsvNumber(columns[c].value(x)));
       }
       s << "\n";
     }
     std::ofstream& ev = files.Open(stem.string() + ".events.csv");
     ev << "time_s,type,code,value,message\n";
     for (const SessionEvent& e : events) {
-      ev << Number(e.time_s) << "," << EventTypeName(e.type) << "," << e.code << ","
-         << Number(e.value) << "," << CsvField(std::string(e.Message())) << "\n";
+      ev << CsvNumber(e.time_s) << "," << EventTypeName(e.type) << "," << e.code << ","
+         << CsvNumber(e.value) << "," << CsvField(std::string(e.Message())) << "\n";
     }
     std::ofstream& me = files.Open(stem.string() + ".metrics.csv");
     me << "name,value,unit\n";
     for (const MetricValue& m : metrics) {
-      me << CsvField(m.name) << "," << Number(m.value) << "," << CsvField(m.unit) << "\n";
+      me << CsvField(m.name) << "," << CsvNumber(m.value) << "," << CsvField(m.unit) << "\n";
     }
     std::ofstream& pa = files.Open(stem.string() + ".params.csv");
     pa << "name,value,unit\n";
@@ -276,14 +252,14 @@ int ExportCommand(const std::vector<std::string>& argv) {
     }
   } else {
     nlohmann::json j;
-    j["format"] = "exobalance-session-export-1";
+    j["format"] = std::string(kBundleFormatPrefix) + std::to_string(kBundleVersion);
     j["session"] = SessionRecordJson(session);
     nlohmann::json pj = nlohmann::json::object();
     for (const Param& p : params) pj[p.name] = {{"value", p.value}, {"unit", p.unit}};
     j["params"] = pj;
     nlohmann::json units = nlohmann::json::object();
     nlohmann::json cols = nlohmann::json::object();
-    for (const Column& c : columns) {
+    for (const SampleColumn& c : columns) {
       units[c.name] = c.unit;
       nlohmann::json values = nlohmann::json::array();
       for (const Sample& x : samples) {
@@ -297,11 +273,15 @@ int ExportCommand(const std::vector<std::string>& argv) {
       cols[c.name] = std::move(values);
     }
     nlohmann::json order = nlohmann::json::array();
-    for (const Column& c : columns) order.push_back(c.name);
+    for (const SampleColumn& c : columns) order.push_back(c.name);
     j["columns"] = order;  // the sample columns in table order (JSON objects are unordered)
     j["units"] = units;
     j["sample_count"] = samples.size();
     j["samples"] = cols;
+    j["ticks"] = ticks;  // the control loop's sample numbers: a gap is where samples were dropped
+    nlohmann::json flags = nlohmann::json::array();
+    for (const Sample& x : samples) flags.push_back(x.flags);
+    j["flags"] = flags;  // every SampleFlags bit, also those without a column
     nlohmann::json ev = nlohmann::json::array();
     for (const SessionEvent& e : events) {
       ev.push_back({{"time_s", e.time_s},
@@ -318,11 +298,24 @@ int ExportCommand(const std::vector<std::string>& argv) {
                     {"unit", m.unit}});
     }
     j["metrics"] = me;
+    j["identified"] = identified;
+    j["patient"] = patient ? PatientBundleJson(*patient, identified) : nlohmann::json();
+    j["protocol"] = protocol ? nlohmann::json({{"name", protocol->name},
+                                               {"description", protocol->description},
+                                               {"json", protocol->json}})
+                             : nlohmann::json();
     files.Open(out_path) << j.dump(1) << "\n";
   }
+  // the audit row and the files together: the row is committed only once the files exist
+  Transaction tx(*db);
+  AuditLog(*db).Append(who, "sessions", id, "export",
+                       format + (identified ? ", identified" : ", pseudonymised") + " -> " +
+                           std::filesystem::absolute(out_path).string());
   const std::vector<std::string> written = files.Commit();
+  tx.Commit();
   std::cout << "session " << id << ": " << samples.size() << " samples, " << events.size()
-            << " events, " << metrics.size() << " metrics ->";
+            << " events, " << metrics.size() << " metrics"
+            << (identified ? " (identified)" : " (pseudonymised)") << " ->";
   for (const std::string& w : written) std::cout << " " << w;
   std::cout << "\n";
   return 0;

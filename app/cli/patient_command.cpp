@@ -1,13 +1,17 @@
-// exobalance-cli patient add --db FILE --code C --name N --birth-year Y --sex female|male|other
+// exobalance-cli patient add --code C --name N --birth-year Y --sex female|male|other
 //     --height-m H --weight-kg W [--thigh-m L] [--shank-m L] [--diagnosis TEXT]
-//     [--affected-side left|right|both|none] [--notes TEXT] [--by WHO] [--json]
-// exobalance-cli patient list --db FILE [--json]
+//     [--affected-side left|right|both|none] [--notes TEXT] [--by WHO] [--db FILE] [--json]
+// exobalance-cli patient edit --code C [any field of add but the code] [--by WHO] [--json]
+// exobalance-cli patient list [--db FILE] [--json]
+// exobalance-cli patient show --code C [--db FILE] [--json]
+// (the options are command_table.cpp's)
 
 #include <iomanip>
 #include <iostream>
 
 #include "app/cli/clinic_commands.h"
 #include "app/cli/clinic_support.h"
+#include "app/cli/command_table.h"
 #include "database/patient_repository.h"
 #include "database/validation.h"
 
@@ -35,22 +39,20 @@ std::string Required(const Args& args, const std::string& name) {
   return *v;
 }
 
-int Add(const std::vector<std::string>& argv) {
-  const Args args(argv,
-                  {"db", "code", "name", "birth-year", "sex", "height-m", "weight-kg", "thigh-m",
-                   "shank-m", "diagnosis", "affected-side", "notes", "by"},
-                  {"json"});
-  Patient p;
-  p.code = Required(args, "code");
-  p.name = Required(args, "name");
-  if (!args.Has("birth-year")) throw UsageError("--birth-year is required");
-  p.birth_year = static_cast<int>(
-      args.Integer("birth-year", 0, limits::kMinBirthYear, CurrentUtcYear()));
-  p.sex = ParseSexOption(Required(args, "sex"));
-  if (!args.Has("height-m")) throw UsageError("--height-m is required");
-  if (!args.Has("weight-kg")) throw UsageError("--weight-kg is required");
-  p.height_m = args.Number("height-m", 0, limits::kMinHeightM, limits::kMaxHeightM);
-  p.weight_kg = args.Number("weight-kg", 0, limits::kMinWeightKg, limits::kMaxWeightKg);
+// the fields given on the command line, over `p` (add: over a blank patient)
+void ApplyFields(const Args& args, Patient& p) {
+  if (auto name = args.Optional("name")) p.name = *name;
+  if (args.Has("birth-year")) {
+    p.birth_year = static_cast<int>(
+        args.Integer("birth-year", 0, limits::kMinBirthYear, CurrentUtcYear()));
+  }
+  if (auto sex = args.Optional("sex")) p.sex = ParseSexOption(*sex);
+  if (args.Has("height-m")) {
+    p.height_m = args.Number("height-m", 0, limits::kMinHeightM, limits::kMaxHeightM);
+  }
+  if (args.Has("weight-kg")) {
+    p.weight_kg = args.Number("weight-kg", 0, limits::kMinWeightKg, limits::kMaxWeightKg);
+  }
   if (args.Has("thigh-m")) {
     p.thigh_length_m = args.Number("thigh-m", 0, limits::kMinSegmentLengthM,
                                    limits::kMaxSegmentLengthM);
@@ -59,9 +61,16 @@ int Add(const std::vector<std::string>& argv) {
     p.shank_length_m = args.Number("shank-m", 0, limits::kMinSegmentLengthM,
                                    limits::kMaxSegmentLengthM);
   }
-  p.diagnosis = args.String("diagnosis", "");
-  p.affected_side = ParseSideOption(args.String("affected-side", "none"));
-  p.notes = args.String("notes", "");
+  if (auto d = args.Optional("diagnosis")) p.diagnosis = *d;
+  if (auto side = args.Optional("affected-side")) p.affected_side = ParseSideOption(*side);
+  if (auto notes = args.Optional("notes")) p.notes = *notes;
+}
+
+int Add(const std::vector<std::string>& argv) {
+  const Args args(argv, *FindCommandSpec("patient", "add"));
+  Patient p;
+  p.code = Required(args, "code");
+  ApplyFields(args, p);
   const std::string who = Actor(args);
   // validate everything before the database file is opened (or created)
   try {
@@ -87,8 +96,55 @@ int Add(const std::vector<std::string>& argv) {
   return 0;
 }
 
+int Edit(const std::vector<std::string>& argv) {
+  const Args args(argv, *FindCommandSpec("patient", "edit"));
+  const std::string who = Actor(args);
+  auto db = OpenDatabase(args, /*may_create=*/false);
+  PatientRepository repo(*db);
+  Patient p = RequirePatient(*db, Required(args, "code"));
+  ApplyFields(args, p);  // every value checked before anything is written
+  bool changed = false;
+  try {
+    changed = repo.Update(p, who);
+  } catch (const ValidationError& e) {
+    throw UsageError(e.what());
+  }
+  const Patient stored = repo.Get(p.id);
+  if (args.Flag("json")) {
+    nlohmann::json j = PatientJson(stored);
+    j["changed"] = changed;
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "patient " << stored.code << (changed ? " updated" : ": nothing changed")
+              << " in " << db->path() << "\n";
+  }
+  return 0;
+}
+
+int Show(const std::vector<std::string>& argv) {
+  const Args args(argv, *FindCommandSpec("patient", "show"));
+  auto db = OpenDatabase(args, /*may_create=*/false);
+  const Patient p = RequirePatient(*db, Required(args, "code"));
+  if (args.Flag("json")) {
+    std::cout << PatientJson(p).dump() << "\n";
+    return 0;
+  }
+  auto length = [](const std::optional<double>& v) {
+    return v ? std::to_string(*v) + " m" : std::string("not measured");
+  };
+  std::cout << "patient " << p.code << " (id " << p.id << "): " << p.name << ", born "
+            << p.birth_year << ", " << SexName(p.sex) << "\n  height " << p.height_m
+            << " m, weight " << p.weight_kg << " kg, thigh " << length(p.thigh_length_m)
+            << ", shank " << length(p.shank_length_m) << "\n  diagnosis: "
+            << (p.diagnosis.empty() ? "-" : p.diagnosis) << ", affected side "
+            << AffectedSideName(p.affected_side) << "\n";
+  if (!p.notes.empty()) std::cout << "  notes: " << p.notes << "\n";
+  std::cout << "  registered " << p.created_at << ", last changed " << p.updated_at << "\n";
+  return 0;
+}
+
 int List(const std::vector<std::string>& argv) {
-  const Args args(argv, {"db"}, {"json"});
+  const Args args(argv, *FindCommandSpec("patient", "list"));
   auto db = OpenDatabase(args, /*may_create=*/false);
   const std::vector<Patient> patients = PatientRepository(*db).List();
   if (args.Flag("json")) {
@@ -115,8 +171,10 @@ int PatientCommand(const std::vector<std::string>& args) {
   const std::string sub = args.empty() ? "" : args[0];
   const std::vector<std::string> rest(args.begin() + (args.empty() ? 0 : 1), args.end());
   if (sub == "add") return Add(rest);
+  if (sub == "edit") return Edit(rest);
   if (sub == "list") return List(rest);
-  throw UsageError("patient needs a subcommand: add or list, got '" + sub + "'");
+  if (sub == "show") return Show(rest);
+  throw UsageError("patient needs a subcommand: add, edit, list or show, got '" + sub + "'");
 }
 
 }  // namespace exo::cli

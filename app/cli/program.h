@@ -1,0 +1,16 @@
+#pragma once
+// The front of both command-line programs (exobalance-cli, exobalance-lab): finds the command
+// in the table (command_table.h), checks its options against it, places --db, runs it, and turns
+// UsageError into exit code 2. main() of each program is one call of RunProgram.
+
+namespace exo::cli {
+
+enum class Program;
+
+/// Runs `argv[1..]` as a command of `program`; returns the exit code (0 done, 1 failed while
+/// running, 2 bad input: unknown command, option or value, with a message on stderr).
+/// --db FILE may come before the command, between it and its subcommand, or after them; a
+/// clinic command without --db gets DefaultDatabasePath() (database/database_location.h).
+int RunProgram(Program program, int argc, char** argv);
+
+}  // namespace exo::cli

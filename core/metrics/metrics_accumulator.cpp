@@ -78,10 +78,11 @@ MetricsAccumulator::PushStatus MetricsAccumulator::Push(const Sample& s) noexcep
   }
   for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
     // NaN and +inf (no support) fail the comparison: outside
-    if (s.cop_support_scale <= kSupportLevels[k] / 100.0) {
+    const double level = kSupportLevels[k] / 100.0 + kSupportScaleTolerance;
+    if (s.cop_support_scale <= level) {
       ++support_count_[k];
     }
-    if (s.zmp_support_scale <= kSupportLevels[k] / 100.0) {
+    if (s.zmp_support_scale <= level) {
       ++cart_table_support_count_[k];
     }
   }

@@ -15,6 +15,10 @@ namespace exo {
 /// Table 11's support-domain levels k (%): a sample's CoP is inside the k % domain when
 /// Sample::cop_support_scale <= k / 100 (its cart-table ZMP: Sample::zmp_support_scale).
 inline constexpr std::array<int, 5> kSupportLevels = {20, 40, 60, 80, 100};
+/// A gauge this close above k / 100 is on the scaled domain's edge up to rounding, and counts as
+/// inside (as ConvexPolygon::Contains takes its boundary). It matters: a rigid sole resting on
+/// an edge puts the CoP of its cells exactly on the domain's boundary, gauge 1 ± 1e-14.
+inline constexpr double kSupportScaleTolerance = 1e-9;
 
 /// A closed interval of session time, s.
 struct TimeSpan {

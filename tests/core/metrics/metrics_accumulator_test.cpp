@@ -95,6 +95,19 @@ class MetricsAccumulatorTest : public QObject {
     }
   }
 
+  void aGaugeOnTheEdgeUpToRoundingIsInside() {
+    // a sole on its edge: the CoP's gauge is 1 up to rounding (1 + 2e-14 measured); 1 + 1e-6
+    // is 1 µm outside a 1 m domain
+    std::vector<exo::Sample> samples(3);
+    samples[0].cop_support_scale = 1.0 + 2e-14;
+    samples[1].cop_support_scale = 0.2 + 1e-15;
+    samples[2].cop_support_scale = 1.0 + 1e-6;
+    for (std::size_t i = 0; i < samples.size(); ++i) samples[i].time_s = 0.1 * i;
+    const exo::SessionMetrics m = exo::ComputeMetrics(samples);
+    QVERIFY(std::abs(m.support_pct[0] - 100.0 / 3) < 1e-9);
+    QVERIFY(std::abs(m.support_pct[4] - 200.0 / 3) < 1e-9);
+  }
+
   void trackingErrorAndCounts() {
     const double offset[] = {0.1, -0.2, 0.05, 0.3};
     const bool abnormal[] = {0, 1, 1, 0, 1, 0, 0, 1, 1, 1};

@@ -2,7 +2,6 @@
 
 #include <sqlite3.h>
 
-#include <optional>
 #include <string>
 
 #include "database/database_location.h"
@@ -132,14 +131,16 @@ void Database::Migrate() {
   // table would cascade into its children. PRAGMA foreign_keys is a no-op inside a transaction,
   // so it is switched here and restored on every path; each migration checks the keys itself
   // before it commits.
-  struct ForeignKeysOff {
+  struct ForeignKeysBackOn {
     sqlite3* db;
-    ~ForeignKeysOff() { sqlite3_exec(db, "PRAGMA foreign_keys = ON", nullptr, nullptr, nullptr); }
-  };
-  std::optional<ForeignKeysOff> keys_off;
+    bool off = false;
+    ~ForeignKeysBackOn() {
+      if (off) sqlite3_exec(db, "PRAGMA foreign_keys = ON", nullptr, nullptr, nullptr);
+    }
+  } keys{db_};
   if (QueryInt64(*this, "PRAGMA user_version") < LatestSchemaVersion()) {
     Exec("PRAGMA foreign_keys = OFF");
-    keys_off.emplace(ForeignKeysOff{db_});
+    keys.off = true;
   }
   for (const Migration& migration : Migrations()) {
     Transaction tx(*this);

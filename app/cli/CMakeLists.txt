@@ -2,7 +2,7 @@
 # options); each program is a main() that calls RunProgram (program.h).
 add_library(exo_cli_commands STATIC program.cpp command_table.cpp cli_args.cpp json_output.cpp
   simulate_command.cpp evaluate_command.cpp train_command.cpp plot_training_command.cpp
-  reference_dynamics_command.cpp)
+  reference_dynamics_command.cpp learned_gait_command.cpp)
 target_link_libraries(exo_cli_commands PUBLIC exo_app_wiring nlohmann_json::nlohmann_json)
 target_sources(exo_cli_commands PRIVATE clinic_support.cpp patient_command.cpp protocol_command.cpp
   session_backend.cpp session_command.cpp report_command.cpp session_bundle.cpp export_command.cpp import_command.cpp

@@ -120,5 +120,16 @@ app::WearerChoice WearerOption(const Args& args) {
   throw UsageError("--wearer must be auto, reference or bdmg, got '" + w + "'");
 }
 
+app::TrajectoryChoice TrajectoryOption(const Args& args) {
+  const std::string t = args.String("trajectory", "learned");
+  if (t != "learned" && t != "clip") {
+    throw UsageError("--trajectory must be learned or clip, got '" + t + "'");
+  }
+  return app::ParseTrajectoryChoice(t);
+}
+
+double StrengthOption(const Args& args, double fallback_share) {
+  return args.Number("strength", 100 * fallback_share, 0, 100) / 100;
+}
 
 }  // namespace exo::cli

@@ -47,5 +47,10 @@ class Args {
 
 /// The --wearer option (auto, reference or bdmg; default auto). Throws UsageError otherwise.
 app::WearerChoice WearerOption(const Args& args);
+/// The --trajectory option (learned or clip; default learned). Throws UsageError otherwise.
+app::TrajectoryChoice TrajectoryOption(const Args& args);
+/// The --strength option, the wearer's own hip and knee torque in % of a healthy adult's
+/// (0-100; default `fallback_share` x 100), as a share in [0, 1]. Throws UsageError out of range.
+double StrengthOption(const Args& args, double fallback_share);
 
 }  // namespace exo::cli

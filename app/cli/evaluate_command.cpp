@@ -99,7 +99,7 @@ nlohmann::json TimeJson(double t) { return t >= 0 ? nlohmann::json(t) : nlohmann
 
 int Evaluate(const std::vector<std::string>& argv) {
   const Args args(argv, {"controller", "model", "episodes", "seconds", "seed", "friction", "wearer", "protocol",
-                   "compliance-at", "compliance-phases", "assist", "bws"},
+                   "compliance-at", "compliance-phases", "assist", "bws", "strength", "trajectory"},
                   {"json", "yield-on-overload"});
   const int episodes = static_cast<int>(args.Integer("episodes", 20, 1, 10000));
   const uint64_t seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
@@ -114,6 +114,8 @@ int Evaluate(const std::vector<std::string>& argv) {
   o.sim.friction = args.Number("friction", SimConfig{}.friction, 0.05, 3.0);
   o.sim.assist.strength = args.Number("assist", 0.0, 0.0, 1.0);
   o.sim.body_weight_support = args.Number("bws", 0.0, 0.0, 0.5);
+  o.sim.wearer.strength = StrengthOption(args, o.sim.wearer.strength);
+  o.trajectory = TrajectoryOption(args);
   o.keep_samples = true;
   o.yield_on_overload = args.Flag("yield-on-overload");
   const std::optional<std::string> protocol_file = args.Optional("protocol");
@@ -174,6 +176,8 @@ int Evaluate(const std::vector<std::string>& argv) {
   j["seconds_per_episode"] = o.session.duration_s;
   j["seed"] = seed;
   j["assist"] = o.sim.assist.strength;
+  j["wearer_strength_pct"] = 100 * o.sim.wearer.strength;
+  j["trajectory"] = o.trajectory == app::TrajectoryChoice::kLearned ? "learned" : "clip";
   j["fall_rate"] = p.falls / episodes;
   j["safety_stop_rate"] = p.safety_stops / episodes;
   j["mean_distance_m"] = p.distance / episodes;

@@ -30,7 +30,7 @@ const std::map<std::string, Handler>& Handlers() {
       {"train", Train},              {"evaluate", Evaluate},
       {"plot-training", PlotTraining}, {"reference-dynamics", ReferenceDynamicsCommand},
       {"dataset", DatasetCommand},   {"recognizer", RecognizerCommand},
-      {"corrector", CorrectorCommand}};
+      {"corrector", CorrectorCommand}, {"learned-gait", LearnedGait}};
   return handlers;
 }
 

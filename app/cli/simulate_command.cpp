@@ -14,7 +14,7 @@ namespace exo::cli {
 
 int Simulate(const std::vector<std::string>& argv) {
   const Args args(argv, {"controller", "protocol", "seconds", "seed", "friction", "frames", "model",
-                         "phase", "bws", "wearer", "cycles", "frame-every"},
+                         "phase", "bws", "wearer", "cycles", "frame-every", "strength", "trajectory"},
                   {"json", "yield-on-overload"});
   app::SimulatedSessionOptions o;
   o.controller = args.String("controller", "position");
@@ -35,6 +35,8 @@ int Simulate(const std::vector<std::string>& argv) {
   o.seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
   o.sim.friction = args.Number("friction", SimConfig{}.friction, 0.05, 3.0);
   o.sim.body_weight_support = args.Number("bws", 0.0, 0.0, 0.5);
+  o.sim.wearer.strength = StrengthOption(args, o.sim.wearer.strength);
+  o.trajectory = TrajectoryOption(args);
   o.frames_dir = args.Optional("frames");
   o.frame_every = static_cast<int>(args.Integer("frame-every", 5, 1, 1000));
   app::SimulatedSessionResult r;
@@ -49,8 +51,9 @@ int Simulate(const std::vector<std::string>& argv) {
     std::cout << j.dump() << "\n";
   } else {
     std::cout << "controller " << o.controller << ": " << j["outcome"].get<std::string>() << " after "
-              << r.seconds_simulated << " s, distance " << r.metrics.distance_m << " m, ZMP in 100 % "
-              << "support domain " << r.metrics.support_pct[4] << " %, peak interaction force "
+              << r.seconds_simulated << " s, distance " << r.metrics.distance_m << " m, CoP (foot "
+              << "pressure) in 100 % support domain " << r.metrics.support_pct[4] << " %, cart-table "
+              << "ZMP " << r.metrics.cart_table_support_pct[4] << " %, peak interaction force "
               << r.metrics.peak_force_n << " N, realtime factor " << j["realtime_factor"].get<double>()
               << "\n";
     if (!r.frames.empty()) std::cout << r.frames.size() << " frames in " << *o.frames_dir << "\n";

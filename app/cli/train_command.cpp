@@ -1,31 +1,25 @@
-// exobalance-cli train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init FILE]
-//   [--seed S] [--batch STEPS] [--workers W] [--assist-adaptive START] [--heading-limit RAD]
-//   [--min-speed MPS] [--balance-shaping SIGMA] [--friction-low F] [--exo-position-share P]
-//   [--interaction-max N] [--yield-shaping N] [--speed-limit RAD_S]
+// train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init FILE] [--seed S]
+//   [--batch STEPS] [--workers W] [--update-threads T] [--assist-adaptive START]
+//   [--heading-limit RAD] [--min-speed MPS] [--interaction-max N] [--yield-shaping N]
+//   [--speed-limit RAD_S] [--strength PCT] [--position-share P] [--admittance-share P]
+//   [--learned-gait FILE] [--profile]
+// The run's settings (every option but --resume, --init and --profile) are saved in each
+// checkpoint: `train --resume CHECKPOINT` alone continues the run; an option given again
+// replaces the saved value (said on the console).
 // --assist-adaptive START: instead of the stage's linear fade, the training assist starts at
-// START and follows the policy: -0.005 after an iteration whose mean episode lasts ≥ 40 % of the
+// START and follows the policy: -0.005 after an iteration whose mean episode lasts >= 40 % of the
 // limit, +0.005 (up to START) below 20 %. On --resume it continues from the CSV's last value.
-// The thresholds are low because training episodes carry the exploration noise: a policy whose
-// noisy episodes last 9 s of 20 walked 18 s deterministically at the same assist (session 3;
-// at ≥ 60 % the assist stalled at 0.03 for 2 M steps).
 // --heading-limit RAD, --min-speed MPS: a training episode ends, as a fall does, once the walking
-// heading is more than RAD from +x or the walking speed along +x is below MPS
-// (ExoEnvironmentConfig's course). Pass them again on --resume.
-// --balance-shaping SIGMA (m): r_b pays exp(-(d/SIGMA)²) for a ZMP d metres outside the support
-// polygon instead of the paper's 0 (ComputeRewards). Pass it again on --resume.
-// --friction-low F: each episode's friction is uniform in [F, the stage's friction]. Pass it
-// again on --resume.
-// --exo-position-share P: in a share P of the episodes the exoskeleton's four joints track the
-// reference (position control) whatever the policy commands (ExoEnvironmentConfig). Pass it
-// again on --resume.
-// --interaction-max N: stage 4's interaction forces start with F_r uniform in ±min(N, f_max)
-// instead of ±f_max (ExoEnvironmentConfig). Pass it again on --resume.
+// heading is more than RAD from +x or the walking speed along +x is below MPS.
+// --interaction-max N: stage 4's interaction forces start with F_r uniform in +-min(N, f_max).
 // --yield-shaping N: adds the yield reward r_y, (drop of the interaction force in a control
-// step) / N (ExoEnvironmentConfig). Pass it again on --resume.
-// --speed-limit RAD_S: a training episode ends, as a fall does, when an exo joint moves faster
-// than RAD_S (the session's safety supervisor stops at 8 rad/s). Pass it again on --resume.
-// One progress line per iteration, a CSV log (train.csv), a checkpoint every 20 iterations
-// (Table 10's saving interval) and on SIGINT/SIGTERM, a reward plot (reward.png).
+// step) / N. --speed-limit RAD_S: a training episode ends when an exo joint moves faster.
+// --strength PCT: the wearer's own hip and knee torque, % of a healthy adult's (WearerMuscles).
+// --position-share P, --admittance-share P: shares of episodes in which position or admittance
+// control drives the exo joints on the learned gait (--learned-gait, default the shipped one).
+// ExoEnvironmentConfig documents each. One progress line per iteration (--profile: and the
+// iteration's wall and CPU time per part), a CSV log (train.csv), a checkpoint every 20
+// iterations (Table 10's saving interval) and on SIGINT/SIGTERM, a reward plot (reward.png).
 
 #include <algorithm>
 #include <atomic>
@@ -35,6 +29,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
+
+#include <nlohmann/json.hpp>
 
 #include <QtGui/QGuiApplication>
 
@@ -44,6 +41,7 @@
 #include "core/control/bdmg_controller.h"
 #include "core/learn/trpo_trainer.h"
 #include "core/sim/exo_environment.h"
+#include "core/sim/mujoco_handles.h"
 
 namespace exo::cli {
 namespace {
@@ -75,12 +73,53 @@ double LastAssist(const std::string& csv_path, double fallback) {
   }
 }
 
+// the options saved with a run (checkpoint settings); --resume, --init and --profile are not
+const std::vector<std::string> kRunOptions = {
+    "stage", "steps", "out", "seed", "batch", "workers", "update-threads", "assist-adaptive",
+    "heading-limit", "min-speed", "interaction-max", "yield-shaping", "speed-limit", "strength",
+    "position-share", "admittance-share", "learned-gait"};
+
+// argv with the settings saved in a checkpoint filled in where argv does not give them
+std::vector<std::string> WithSavedSettings(const std::vector<std::string>& argv,
+                                           const std::string& checkpoint) {
+  const std::string text = TrpoTrainer::CheckpointSettings(checkpoint);
+  if (text.empty()) return argv;  // a format-1 checkpoint: the options must be given again
+  const nlohmann::json saved = nlohmann::json::parse(text);
+  std::vector<std::string> merged = argv;
+  for (const auto& [name, value] : saved.items()) {
+    const std::string flag = "--" + name;
+    if (std::find(argv.begin(), argv.end(), flag) != argv.end()) {
+      std::cout << "--" << name << ": given again, replaces the checkpoint's " << value.get<std::string>()
+                << "\n";
+      continue;
+    }
+    merged.push_back(flag);
+    merged.push_back(value.get<std::string>());
+  }
+  return merged;
+}
+
+// the run's settings as saved in checkpoints: the given run options, as strings
+std::string RunSettings(const std::vector<std::string>& argv) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t i = 0; i + 1 < argv.size(); ++i) {
+    if (!argv[i].starts_with("--")) continue;
+    const std::string name = argv[i].substr(2);
+    if (std::find(kRunOptions.begin(), kRunOptions.end(), name) != kRunOptions.end()) j[name] = argv[i + 1];
+  }
+  return j.dump();
+}
+
 }  // namespace
 
-int Train(const std::vector<std::string>& argv) {
-  const Args args(argv, {"stage", "resume", "steps", "out", "init", "seed", "batch", "workers", "assist-adaptive",
-                             "heading-limit", "min-speed", "balance-shaping", "friction-low",
-                             "exo-position-share", "interaction-max", "yield-shaping", "speed-limit"}, {});
+int Train(const std::vector<std::string>& given) {
+  std::set<std::string> known(kRunOptions.begin(), kRunOptions.end());
+  known.insert({"resume", "init"});
+  // --resume's value first, so that its saved settings fill the rest
+  const Args first(given, known, {"profile"});
+  const std::vector<std::string> argv =
+      first.Has("resume") ? WithSavedSettings(given, *first.Optional("resume")) : given;
+  const Args args(argv, known, {"profile"});
   if (!args.Has("stage")) throw UsageError("--stage N (1-4) is required");
   const int stage_number = static_cast<int>(args.Integer("stage", 1, 1, 4));
   const StageConfig stage = Stage(stage_number);
@@ -105,17 +144,21 @@ int Train(const std::vector<std::string>& argv) {
   env_config.assist_strength = [assist] { return assist->load(); };
   env_config.heading_limit_rad = args.Number("heading-limit", 0.0, 0.0, 3.2);
   env_config.min_speed_mps = args.Number("min-speed", 0.0, 0.0, 2.0);
-  env_config.balance_shaping_m = args.Number("balance-shaping", 0.0, 0.0, 1.0);
-  env_config.friction_low = args.Number("friction-low", 0.0, 0.0, stage.friction);
-  env_config.exo_position_share = args.Number("exo-position-share", 0.0, 0.0, 1.0);
+  env_config.sim.wearer.strength = args.Number("strength", 100 * env_config.sim.wearer.strength, 0.0, 100.0) / 100;
+  env_config.position_share = args.Number("position-share", 0.0, 0.0, 1.0);
+  env_config.admittance_share = args.Number("admittance-share", 0.0, 0.0, 1.0);
+  if (env_config.position_share + env_config.admittance_share > 1) {
+    throw UsageError("--position-share + --admittance-share must be at most 1");
+  }
+  if (env_config.position_share + env_config.admittance_share > 0) {
+    env_config.learned_gait = std::make_shared<const ExoTrajectory>(
+        ExoTrajectory::Load(args.String("learned-gait", DefaultLearnedGaitPath())));
+  }
   env_config.interaction_max_n = args.Number("interaction-max", 0.0, 0.0, 1000.0);
   env_config.yield_shaping_n = args.Number("yield-shaping", 0.0, 0.0, 1000.0);
   env_config.exo_speed_limit_rad_s = args.Number("speed-limit", 0.0, 0.0, 100.0);
   if (env_config.yield_shaping_n > 0 && env_config.yield_shaping_n < 1) {
     throw UsageError("--yield-shaping must be 0 (off) or at least 1 N");
-  }
-  if (env_config.friction_low > 0 && env_config.friction_low < 0.05) {
-    throw UsageError("--friction-low must be 0 (off) or at least 0.05");
   }
   const bool adaptive = args.Has("assist-adaptive");
   const double adaptive_start = adaptive ? args.Number("assist-adaptive", 0.2, 0.0, 1.0) : 0.0;
@@ -127,6 +170,7 @@ int Train(const std::vector<std::string>& argv) {
   std::unique_ptr<TrpoTrainer> trainer;
   if (auto resume = args.Optional("resume")) {
     trainer = TrpoTrainer::FromCheckpoint(*resume, factory);
+    trainer->SetSettings(RunSettings(argv));
     std::cout << "resumed " << *resume << " at iteration " << trainer->iteration() << ", "
               << trainer->total_steps() << " steps\n";
   } else {
@@ -135,9 +179,11 @@ int Train(const std::vector<std::string>& argv) {
     config.seed = static_cast<uint64_t>(args.Integer("seed", 1, 0, 1LL << 62));
     config.batch_steps = static_cast<int>(args.Integer("batch", 6000, 100, 1000000));
     config.workers = static_cast<int>(args.Integer("workers", 2, 1, 64));
+    config.update_threads = static_cast<int>(args.Integer("update-threads", 2, 1, 64));
     config.max_episode_steps = static_cast<int>(std::lround(env_config.episode_seconds / env_config.sim.control_dt));
     config.observation_spec_version = kObservationSpecVersion;
     trainer = std::make_unique<TrpoTrainer>(config, factory);
+    trainer->SetSettings(RunSettings(argv));
     if (auto init = args.Optional("init")) {
       // a previous stage's checkpoint keeps its value network; a bare policy file resets it
       if (init->ends_with(".ckpt")) {
@@ -188,6 +234,16 @@ int Train(const std::vector<std::string>& argv) {
         << ',' << s.value_loss << ',' << s.step_accepted << ',' << s.steps_per_second << ','
         << s.seconds << ',' << assist->load() << '\n';
     csv.flush();
+    if (args.Flag("profile")) {
+      const double outside = s.seconds > 0 ? 100 * (1 - s.rollout_seconds / s.seconds) : 0;
+      std::cout << "  profile wall/cpu s: rollout " << Fmt("%.3f", s.rollout_seconds) << "/"
+                << Fmt("%.3f", s.rollout_cpu_seconds) << " advantage " << Fmt("%.3f", s.advantage_seconds)
+                << "/" << Fmt("%.3f", s.advantage_cpu_seconds) << " policy step "
+                << Fmt("%.3f", s.policy_step_seconds) << "/" << Fmt("%.3f", s.policy_step_cpu_seconds)
+                << " value fit " << Fmt("%.3f", s.value_fit_seconds) << "/"
+                << Fmt("%.3f", s.value_fit_cpu_seconds) << "; outside the rollout " << Fmt("%.1f", outside)
+                << " %" << std::endl;
+    }
     if (adaptive) {
       const double limit = trainer->config().max_episode_steps, len = s.mean_episode_length;
       double next = assist->load();

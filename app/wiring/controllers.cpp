@@ -9,6 +9,7 @@
 
 #include "core/control/admittance_controller.h"
 #include "core/control/optimal_gait_controller.h"
+#include "core/install/data_dirs.h"
 #include "core/sim/mujoco_handles.h"
 
 namespace exo::app {
@@ -18,7 +19,13 @@ const std::vector<std::string>& ControllerNames() {
   return names;
 }
 
-std::string DefaultBdmgModelPath() { return std::string(EXO_MODELS_DIR) + "/bdmg/bdmg.policy"; }
+std::string DefaultBdmgModelPath() { return exo::ModelsDir() + "/bdmg/bdmg.policy"; }
+
+TrajectoryChoice ParseTrajectoryChoice(const std::string& name) {
+  if (name == "learned") return TrajectoryChoice::kLearned;
+  if (name == "clip") return TrajectoryChoice::kClip;
+  throw std::invalid_argument("unknown trajectory '" + name + "'; known: learned, clip");
+}
 
 std::optional<std::string> UninformativeNote(const std::string& metadata, const std::string& what) {
   nlohmann::json test;
@@ -43,7 +50,7 @@ namespace {
 // the optimal gait controller's networks: models/recognizer/{balance,compliance}.model and
 // models/corrector/corrector.model (exobalance-cli recognizer train / corrector train)
 std::unique_ptr<Controller> MakeOptimalController(std::shared_ptr<BdmgPolicy> policy, bool yield_on_overload) {
-  const std::string dir(EXO_MODELS_DIR);
+  const std::string dir = exo::ModelsDir();
   const auto load = [](const std::string& path, SupervisedModel::Kind kind, const char* how) {
     if (!std::filesystem::exists(path)) {
       throw std::runtime_error("controller 'optimal' needs '" + path + "', which does not exist (" + how + ")");
@@ -70,7 +77,7 @@ std::unique_ptr<Controller> MakeOptimalController(std::shared_ptr<BdmgPolicy> po
 }  // namespace
 
 ControllerSet MakeControllers(const std::string& name, const std::optional<std::string>& model_path,
-                              WearerChoice wearer, bool yield_on_overload) {
+                              WearerChoice wearer, bool yield_on_overload, TrajectoryChoice trajectory) {
   bool known = false;
   std::string list;
   for (const auto& n : ControllerNames()) {
@@ -96,10 +103,14 @@ ControllerSet MakeControllers(const std::string& name, const std::optional<std::
   } else {
     set.wearer = std::make_unique<ReferenceWearer>();
   }
+  std::shared_ptr<const ExoTrajectory> learned;
+  if ((name == "position" || name == "admittance") && trajectory == TrajectoryChoice::kLearned) {
+    learned = std::make_shared<const ExoTrajectory>(ExoTrajectory::Load(DefaultLearnedGaitPath()));
+  }
   if (name == "position") {
-    set.controller = std::make_unique<PositionController>();
+    set.controller = std::make_unique<PositionController>(learned);
   } else if (name == "admittance") {
-    set.controller = std::make_unique<AdmittanceController>();
+    set.controller = std::make_unique<AdmittanceController>(AdmittanceParams{}, learned);
   } else if (name == "bdmg") {
     set.controller = std::make_unique<BdmgController>(set.policy);
   } else if (name == "optimal") {

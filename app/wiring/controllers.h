@@ -30,6 +30,13 @@ struct ControllerSet {
 /// the reference) runs position and admittance control without a BDMG model file.
 enum class WearerChoice { kAuto, kReference, kBdmg };
 
+/// What position and admittance control follow: the learned gait (§6.2, the BDMG's own
+/// phase-averaged walk, resources/gait/learned_exo_gait.json) or the reference clip.
+enum class TrajectoryChoice { kLearned, kClip };
+
+/// "learned" or "clip"; throws std::invalid_argument naming the value otherwise.
+TrajectoryChoice ParseTrajectoryChoice(const std::string& name);
+
 /// Accuracy points (as a share) a prediction network must beat its majority class by, on its own
 /// held-out set, to drive corrections.
 inline constexpr double kInformativeMargin = 0.005;
@@ -45,8 +52,10 @@ std::optional<std::string> UninformativeNote(const std::string& metadata, const 
 /// Builds `name` ("position", "bdmg", ...). `model_path` overrides the BDMG model. Throws
 /// std::invalid_argument for an unknown name (listing the known ones) and std::runtime_error
 /// when a needed model file is missing or invalid. `yield_on_overload`: OptimalGaitOptions's,
-/// for "optimal" only.
+/// for "optimal" only. `trajectory`: what "position" and "admittance" follow; the learned gait
+/// file missing or invalid is a std::runtime_error naming it.
 ControllerSet MakeControllers(const std::string& name, const std::optional<std::string>& model_path,
-                              WearerChoice wearer = WearerChoice::kAuto, bool yield_on_overload = false);
+                              WearerChoice wearer = WearerChoice::kAuto, bool yield_on_overload = false,
+                              TrajectoryChoice trajectory = TrajectoryChoice::kLearned);
 
 }  // namespace exo::app

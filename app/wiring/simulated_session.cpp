@@ -13,7 +13,7 @@ SimulatedSessionResult RunSimulatedSession(const SimulatedSessionOptions& o,
                                            std::shared_ptr<const ReferenceGait> gait) {
   o.sim.Validate();
   o.session.Validate();
-  ControllerSet controllers = MakeControllers(o.controller, o.model_path, o.wearer, o.yield_on_overload);
+  ControllerSet controllers = MakeControllers(o.controller, o.model_path, o.wearer, o.yield_on_overload, o.trajectory);
   auto sim = std::make_unique<ExoSimulation>(o.sim, gait);
   if (o.protocol) sim->SetProtocol(*o.protocol, o.seed);
   SimBackend backend(std::move(sim), o.session.start_phase);

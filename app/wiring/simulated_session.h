@@ -31,6 +31,7 @@ struct SimulatedSessionOptions {
   MetricsOptions metrics;
   bool keep_samples = false;            ///< return every sample (evaluation, reports)
   bool yield_on_overload = false;       ///< OptimalGaitOptions::yield_on_overload ("optimal")
+  TrajectoryChoice trajectory = TrajectoryChoice::kLearned;  ///< position/admittance control's
 };
 
 /// Result of one session.

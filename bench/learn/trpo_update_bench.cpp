@@ -1,27 +1,24 @@
-// Cost of the TRPO update at the paper's size (Table 1, Table 10): 78 observations, 512-512 tanh
-// policy with 60 outputs, 256-256 value network, 6000-step batch, FVP on 20 % of it.
+// Cost of the TRPO update at the trained policy's size: 116 observations (spec v4), 512-512
+// tanh policy with 60 outputs, 256-256 value network, 6000-step batch, FVPs on
+// TrpoConfig::fvp_fraction of it. The argument of a policy benchmark is the number of threads of
+// its batch passes (TrpoConfig::update_threads, SplitPolicy); the value fit has one.
 //
-// Figure to reach: one full update (gradient + 10 CG iterations + line search + value fit)
-// under the ~2.4 s the two workers need to collect the 6000 steps (~2.5 k steps/s per core,
-// DESIGN.md), so that rollouts, not updates, bound training. Run:
-// `build/bench/trpo_update_bench`.
-// Measured 2026-12 here (2 shared cores, load ~4.5, CPU time): FVP on 1200 samples 92 ms,
-// policy gradient on 6000 537 ms, whole policy step 1.75 s, value fit (5 epochs) 0.47 s —
-// about 2.2 s CPU per update, single-threaded; wall time was ~2.5x that under contention.
-// With -march=native (EXO_NATIVE_ARCH, the default since; AVX-512), beside a training run: FVP
-// 31 ms, gradient 186 ms, policy step 0.74 s, value fit 0.14 s CPU — 0.9 s per update, and the
-// training command went from 2 200 to 4 400 steps/s.
+// Figure to reach (issue "training at the speed of the physics"): the policy step plus the value
+// fit in at most 30 % of an iteration, i.e. a small fraction of the ~0.38 s the two rollout
+// workers need for 6000 steps. Run: `build/bench/trpo_update_bench`; the end-to-end figure is
+// `exobalance-lab train --profile` (docs/decisions/trpo-update-speed.md).
 
 #include <benchmark/benchmark.h>
 
 #include <random>
 
+#include "core/learn/split_policy.h"
 #include "core/learn/trpo_update.h"
 
 namespace exo {
 namespace {
 
-constexpr int kObs = 78;
+constexpr int kObs = 116;
 constexpr int kAct = 60;
 constexpr int kBatch = 6000;
 
@@ -42,36 +39,41 @@ struct Problem {
   Eigen::VectorXd advantages = Random(kBatch, 1, rng).cast<double>();
 };
 
+int Threads(const benchmark::State& state) { return static_cast<int>(state.range(0)); }
+
 void BM_FisherVectorProduct(benchmark::State& state) {
   Problem p;
-  const Eigen::Index n = kBatch / 5;
-  p.policy.ForwardMean(p.observations.leftCols(n));
+  SplitPolicy split(p.policy, Threads(state));
+  const auto n = static_cast<Eigen::Index>(kBatch * TrpoConfig{}.fvp_fraction);
+  split.ForwardMean(p.observations.leftCols(n));
   const Eigen::VectorXf v = Random(p.policy.NumParameters(), 1, p.rng);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(p.policy.FisherVectorProduct(v).data());
+    benchmark::DoNotOptimize(split.FisherVectorProduct(v).data());
   }
 }
-BENCHMARK(BM_FisherVectorProduct)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FisherVectorProduct)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PolicyGradient(benchmark::State& state) {
   Problem p;
+  SplitPolicy split(p.policy, Threads(state));
+  const Eigen::VectorXd weights = p.advantages / double{kBatch};
   for (auto _ : state) {
-    p.policy.ForwardMean(p.observations);
-    benchmark::DoNotOptimize(
-        p.policy.LogProbGradient(p.actions, p.advantages / double{kBatch}).data());
+    split.ForwardMean(p.observations);
+    benchmark::DoNotOptimize(split.LogProbGradient(p.actions, weights).data());
   }
 }
-BENCHMARK(BM_PolicyGradient)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PolicyGradient)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_TrpoPolicyStep(benchmark::State& state) {
   Problem p;
-  const TrpoConfig config;
+  TrpoConfig config;
+  config.update_threads = Threads(state);
   for (auto _ : state) {
     benchmark::DoNotOptimize(
         TrpoPolicyStep(p.policy, p.observations, p.actions, p.advantages, config, 3).kl);
   }
 }
-BENCHMARK(BM_TrpoPolicyStep)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_TrpoPolicyStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 void BM_ValueFit(benchmark::State& state) {
   Problem p;
@@ -83,7 +85,7 @@ void BM_ValueFit(benchmark::State& state) {
                                       config.value_epochs, config.value_minibatch, 1));
   }
 }
-BENCHMARK(BM_ValueFit)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_ValueFit)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
 }  // namespace exo

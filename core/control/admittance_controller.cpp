@@ -64,7 +64,9 @@ std::array<double, kExoJointCount> InteractionTorques(const RobotState& s,
   return tau;
 }
 
-AdmittanceController::AdmittanceController(AdmittanceParams params) : params_(params) {
+AdmittanceController::AdmittanceController(AdmittanceParams params,
+                                           std::shared_ptr<const ExoTrajectory> trajectory)
+    : params_(params), trajectory_(std::move(trajectory)) {
   params_.Validate();
 }
 
@@ -95,10 +97,11 @@ ControlStatus AdmittanceController::Compute(const ControlInput& in, JointTargets
   }
   offset_ = offset;
   velocity_ = velocity;
+  ExoTrajectoryTargets(trajectory_.get(), in, targets);
   for (std::size_t e = 0; e < kExoJointCount; ++e) {
     const std::size_t j = kExoJointIndex[e];
-    targets->q[j] = in.reference.q[j] + offset_[e];
-    targets->qd[j] = in.reference.qd[j] + velocity_[e];
+    targets->q[j] += offset_[e];
+    targets->qd[j] += velocity_[e];
   }
   return ControlStatus::kOk;
 }

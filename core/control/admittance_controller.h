@@ -8,7 +8,7 @@
 //
 //   M θ̈_a + B θ̇_a + K θ_a = τ_int,j          target q_j = q̂_j + θ_a,  q̇_j = q̂̇_j + θ̇_a,
 //
-// so the reference yields to the wearer by τ/K in steady state and returns to it when the force
+// where q̂ is position control's trajectory (the learned gait, or the clip), so the reference yields to the wearer by τ/K in steady state and returns to it when the force
 // is gone.
 //
 // Interaction torque (the strap force F = RobotState::force_local, in the loaded segment's
@@ -76,8 +76,11 @@ std::array<double, kExoJointCount> InteractionTorques(const RobotState& state,
 /// kHold and leaves the state unchanged.
 class AdmittanceController final : public Controller {
  public:
-  /// Throws std::invalid_argument (AdmittanceParams::Validate).
-  explicit AdmittanceController(AdmittanceParams params = {});
+  /// `trajectory`: what the position-controlled joints follow and the admittance offsets are
+  /// added to (the learned gait, as PositionController); null: the reference clip. Throws
+  /// std::invalid_argument (AdmittanceParams::Validate).
+  explicit AdmittanceController(AdmittanceParams params = {},
+                                std::shared_ptr<const ExoTrajectory> trajectory = nullptr);
   std::string_view Name() const override { return "admittance"; }
   /// Clears the virtual offsets and velocities.
   void Reset() override;
@@ -91,6 +94,7 @@ class AdmittanceController final : public Controller {
 
  private:
   AdmittanceParams params_;
+  std::shared_ptr<const ExoTrajectory> trajectory_;
   std::array<double, kExoJointCount> offset_{};
   std::array<double, kExoJointCount> velocity_{};
 };

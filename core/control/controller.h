@@ -3,9 +3,11 @@
 // (DESIGN.md "A session, as data"; issue: only the exo joints differ between controllers).
 
 #include <cstdint>
+#include <memory>
 #include <string_view>
 
 #include "core/control/robot_state.h"
+#include "core/gait/exo_trajectory.h"
 #include "core/gait/reference_gait.h"
 
 namespace exo {
@@ -61,12 +63,24 @@ class ReferenceWearer final : public WearerModel {
   void Compute(const ControlInput& in, JointTargets* targets) noexcept override;
 };
 
-/// The paper's "traditional position control": the exo joints track the reference.
+/// The exo joints' position-control targets at this tick: `trajectory` at the reference phase
+/// (the learned gait), or the reference clip's when it is null. No allocation.
+void ExoTrajectoryTargets(const ExoTrajectory* trajectory, const ControlInput& in,
+                          JointTargets* targets) noexcept;
+
+/// The paper's "traditional position control": the exo joints track the learned gait (§6.2,
+/// core/gait/exo_trajectory.h), or the reference clip when built without one.
 class PositionController final : public Controller {
  public:
+  /// `trajectory`: the learned gait; null follows the reference clip.
+  explicit PositionController(std::shared_ptr<const ExoTrajectory> trajectory = nullptr)
+      : trajectory_(std::move(trajectory)) {}
   std::string_view Name() const override { return "position"; }
   ControlStatus Compute(const ControlInput& in, JointTargets* targets,
                         uint32_t* flags) noexcept override;
+
+ private:
+  std::shared_ptr<const ExoTrajectory> trajectory_;
 };
 
 }  // namespace exo

@@ -8,9 +8,23 @@ void ReferenceWearer::Compute(const ControlInput& in, JointTargets* targets) noe
   targets->qd = in.reference.qd;
 }
 
+void ExoTrajectoryTargets(const ExoTrajectory* trajectory, const ControlInput& in,
+                          JointTargets* targets) noexcept {
+  if (trajectory == nullptr) {
+    ExoReferenceTargets(in.reference, targets);
+    return;
+  }
+  ExoJointValues q, qd;
+  trajectory->At(in.phase, &q, &qd);
+  for (std::size_t e = 0; e < kExoJointCount; ++e) {
+    targets->q[kExoJointIndex[e]] = q[e];
+    targets->qd[kExoJointIndex[e]] = qd[e];
+  }
+}
+
 ControlStatus PositionController::Compute(const ControlInput& in, JointTargets* targets,
                                           uint32_t* flags) noexcept {
-  ExoReferenceTargets(in.reference, targets);
+  ExoTrajectoryTargets(trajectory_.get(), in, targets);
   *flags = 0;
   return ControlStatus::kOk;
 }

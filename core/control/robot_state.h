@@ -44,12 +44,32 @@ struct RobotState {
   bool perturbed = false;                          ///< a push or interaction force acted in the last tick
   bool fallen = false;                             ///< DESIGN.md "Fall"
   int touchdowns = 0;                              ///< right-foot touchdowns since start
+  /// The wearer's own torque on the shared joints in the last physics step (ExoJoint order),
+  /// N m, about +y; 0 on hardware, where it is not measured apart from the drives' load
+  std::array<double, kExoJointCount> wearer_torque_nm{};
 };
 
-/// PD targets for the 30 joints (model order, core/gait/joints.h): rad and rad/s.
+/// PD targets for the 30 joints (model order, core/gait/joints.h): rad and rad/s, and the
+/// wearer's own aim on the four shared joints.
 struct JointTargets {
   std::array<double, kJointCount> q{};
   std::array<double, kJointCount> qd{};
+  /// Where the wearer's own hip and knee torque pulls the shared joints (ExoJoint order, rad
+  /// and rad/s): the wearer model's targets for them, kept before a controller overrides the
+  /// exo joints (KeepWearerAim). Without an aim the wearer adds no torque (passive).
+  std::array<double, kExoJointCount> wearer_q{};
+  std::array<double, kExoJointCount> wearer_qd{};
+  bool has_wearer_aim = false;
 };
+
+/// Copies the exo joints' targets, as the wearer model wrote them, into the wearer's aim. Call
+/// between the wearer model and the controller. No allocation.
+inline void KeepWearerAim(JointTargets* t) noexcept {
+  for (std::size_t e = 0; e < kExoJointCount; ++e) {
+    t->wearer_q[e] = t->q[kExoJointIndex[e]];
+    t->wearer_qd[e] = t->qd[kExoJointIndex[e]];
+  }
+  t->has_wearer_aim = true;
+}
 
 }  // namespace exo

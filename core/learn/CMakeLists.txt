@@ -5,7 +5,8 @@ exo_add_library(learn
   trpo_checkpoint.cpp
   trpo_config.cpp
   trpo_trainer.cpp
-  trpo_update.cpp)
+  trpo_update.cpp
+  split_policy.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(exo_learn PUBLIC exo::nn Eigen3::Eigen Threads::Threads)
 # the abnormal command recognizer and corrector (paper §3-§4): process data, supervised

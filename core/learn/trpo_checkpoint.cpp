@@ -1,6 +1,11 @@
 // TrpoTrainer checkpoints: one versioned file (core/nn/binary_io.h envelope, magic "EXOTRPOC")
 // with the config, counters, policy, value network, its Adam state and the normalizer.
+// Format 2 adds the update's thread count and the run's settings (a JSON text the caller
+// owns: the environment's options, so that --resume needs nothing else). Format 1 files load
+// with one update thread and no settings, as they were trained.
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -14,8 +19,10 @@ namespace exo {
 namespace {
 
 constexpr std::string_view kMagic = "EXOTRPOC";
-constexpr uint32_t kFormatVersion = 1;
+constexpr uint32_t kOldestFormatVersion = 1;
+constexpr uint32_t kFormatVersion = 2;
 constexpr std::string_view kKind = "TRPO checkpoint";
+constexpr std::size_t kMaxSettingsLength = 1 << 20;
 
 void WriteSizes(BinaryWriter& out, const std::vector<int>& sizes) {
   out.U32(static_cast<uint32_t>(sizes.size()));
@@ -58,9 +65,10 @@ void WriteConfig(BinaryWriter& out, const TrpoConfig& c) {
   out.U32(static_cast<uint32_t>(c.hidden_activation));
   out.F32(c.observation_clip);
   out.U32(c.observation_spec_version);
+  out.I64(c.update_threads);
 }
 
-TrpoConfig ReadConfig(BinaryReader& in) {
+TrpoConfig ReadConfig(BinaryReader& in, uint32_t format_version) {
   TrpoConfig c;
   c.batch_steps = static_cast<int>(in.I64());
   c.gamma = in.F64();
@@ -87,6 +95,7 @@ TrpoConfig ReadConfig(BinaryReader& in) {
   c.hidden_activation = static_cast<Activation>(activation);
   c.observation_clip = in.F32();
   c.observation_spec_version = in.U32();
+  c.update_threads = format_version >= 2 ? static_cast<int>(in.I64()) : 1;
   try {
     c.Validate();
   } catch (const std::invalid_argument& e) {
@@ -107,9 +116,12 @@ struct TrpoTrainer::CheckpointState {
   ValueNetwork value;
   Adam value_adam;
   RunningNormalizer normalizer;
+  std::string settings;
+  double value_loss = std::numeric_limits<double>::quiet_NaN();  // of the last fit, not reported
 };
 
 void TrpoTrainer::SaveCheckpoint(const std::string& path) const {
+  FinishValueFit();
   BinaryWriter out;
   WriteConfig(out, config_);
   out.U32(static_cast<uint32_t>(observation_size_));
@@ -120,14 +132,18 @@ void TrpoTrainer::SaveCheckpoint(const std::string& path) const {
   WriteMlp(out, value_.network());
   WriteAdam(out, value_adam_);
   WriteNormalizer(out, normalizer_);
+  out.String(settings_);
+  out.F64(finished_fit_ ? finished_fit_->loss : std::numeric_limits<double>::quiet_NaN());
   WriteEnvelopedFile(path, kMagic, kFormatVersion, out.bytes());
 }
 
 TrpoTrainer::CheckpointState TrpoTrainer::ReadCheckpoint(const std::string& path) {
-  const std::string payload = ReadEnvelopedFile(path, kMagic, kFormatVersion, kKind);
+  uint32_t version = 0;
+  const std::string payload =
+      ReadEnvelopedFile(path, kMagic, kOldestFormatVersion, kFormatVersion, kKind, &version);
   BinaryReader in(payload, FileContext(kKind, path));
   CheckpointState s;
-  s.config = ReadConfig(in);
+  s.config = ReadConfig(in, version);
   s.observation_size = static_cast<int>(in.U32());
   s.action_size = static_cast<int>(in.U32());
   s.iteration = static_cast<int>(in.I64());
@@ -140,6 +156,10 @@ TrpoTrainer::CheckpointState TrpoTrainer::ReadCheckpoint(const std::string& path
   Mlp value = ReadMlp(in);
   s.value_adam = ReadAdam(in);
   s.normalizer = ReadNormalizer(in);
+  if (version >= 2) {
+    s.settings = in.String(kMaxSettingsLength);
+    s.value_loss = in.F64();
+  }
   in.ExpectEnd();
   auto check = [&](const char* what, Eigen::Index found, Eigen::Index expected) {
     if (found != expected) {
@@ -157,6 +177,10 @@ TrpoTrainer::CheckpointState TrpoTrainer::ReadCheckpoint(const std::string& path
   return s;
 }
 
+std::string TrpoTrainer::CheckpointSettings(const std::string& path) {
+  return ReadCheckpoint(path).settings;
+}
+
 std::unique_ptr<TrpoTrainer> TrpoTrainer::FromCheckpoint(const std::string& path,
                                                          EnvironmentFactory factory) {
   CheckpointState s = ReadCheckpoint(path);
@@ -172,10 +196,13 @@ std::unique_ptr<TrpoTrainer> TrpoTrainer::FromCheckpoint(const std::string& path
   trainer->value_ = std::move(s.value);
   trainer->value_adam_ = std::move(s.value_adam);
   trainer->normalizer_ = std::move(s.normalizer);
+  trainer->settings_ = std::move(s.settings);
+  if (!std::isnan(s.value_loss)) trainer->finished_fit_ = ValueFitResult{s.value_loss, 0, 0};
   return trainer;
 }
 
 int TrpoTrainer::InitializeFromCheckpoint(const std::string& path, ValueInit value) {
+  FinishValueFit();
   CheckpointState s = ReadCheckpoint(path);
   const int extra = observation_size_ - s.observation_size;
   const bool upgrade = extra > 0 && s.action_size == action_size_ &&

@@ -18,6 +18,7 @@ void Require(bool ok, const char* field, T value, const char* range) {
 
 void TrpoConfig::Validate() const {
   Require(workers >= 1 && workers <= 64, "workers", workers, "1..64");
+  Require(update_threads >= 1 && update_threads <= 64, "update_threads", update_threads, "1..64");
   Require(batch_steps >= workers, "batch_steps", batch_steps, ">= workers");
   Require(gamma > 0 && gamma <= 1, "gamma", gamma, "(0, 1]");
   Require(lambda >= 0 && lambda <= 1, "lambda", lambda, "[0, 1]");

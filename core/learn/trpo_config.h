@@ -24,13 +24,18 @@ struct TrpoConfig {
   double max_kl = 0.01;               ///< trust region: mean KL(old || new) in nats (Table 10)
   int cg_iterations = 10;             ///< conjugate-gradient iterations (baselines)
   double cg_damping = 0.1;            ///< F + damping·I (baselines)
-  double fvp_fraction = 0.2;          ///< share of the batch the Fisher-vector products use, (0, 1]
+  /// share of the batch the Fisher-vector products use, (0, 1]; rllab's subsample factor,
+  /// 0.1 since the training-speed change (docs/decisions/trpo-update-speed.md)
+  double fvp_fraction = 0.1;
   int line_search_steps = 10;         ///< backtracking steps, each halving the step
   bool normalize_advantages = true;   ///< advantages scaled to zero mean and unit std
   int value_epochs = 5;               ///< passes over the batch per iteration for the value fit
   double value_learning_rate = 1e-3;  ///< Adam, value network (Table 10 "learning rate 1")
   int value_minibatch = 256;          ///< samples per Adam step of the value fit
   int workers = 2;                    ///< rollout threads, one environment each
+  /// threads of the policy step's batch passes (SplitPolicy), which run while the rollout
+  /// threads wait. 1 computes what runs made before this setting did (checkpoint format 1).
+  int update_threads = 2;
   /// episode time limit in control steps (a truncation: the value bootstraps); 600 = 20 s at
   /// 30 Hz as in DeepMimic. 0 = only the environment ends episodes.
   int max_episode_steps = 600;

@@ -1,8 +1,11 @@
 #include "core/learn/trpo_trainer.h"
 
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <future>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -18,9 +21,16 @@
 namespace exo {
 namespace {
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
+// wall and process CPU time at one instant, for the iteration's profile
+struct Clock {
+  double wall = 0, cpu = 0;
+  static Clock Now() {
+    timespec cpu{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+    return {std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(),
+            static_cast<double>(cpu.tv_sec) + 1e-9 * static_cast<double>(cpu.tv_nsec)};
+  }
+};
 
 }  // namespace
 
@@ -66,7 +76,12 @@ TrpoTrainer::TrpoTrainer(const TrpoConfig& config, EnvironmentFactory factory)
 
 TrpoTrainer::~TrpoTrainer() = default;
 
+void TrpoTrainer::FinishValueFit() const {
+  if (value_fit_.valid()) finished_fit_ = value_fit_.get();
+}
+
 void TrpoTrainer::ResetValueNetwork() {
+  FinishValueFit();
   std::mt19937_64 rng(
       DeriveSeed({config_.seed, 0, static_cast<uint64_t>(RandomStream::kInitialization), 1}));
   value_ = ValueNetwork(observation_size_, {config_.value_hidden, config_.hidden_activation}, rng);
@@ -76,7 +91,7 @@ void TrpoTrainer::ResetValueNetwork() {
 }
 
 IterationStats TrpoTrainer::Iterate() {
-  const auto start = std::chrono::steady_clock::now();
+  const Clock start = Clock::Now();
   const auto it = static_cast<uint64_t>(iteration_);
   const int workers = config_.workers;
 
@@ -109,8 +124,10 @@ IterationStats TrpoTrainer::Iterate() {
       std::rethrow_exception(e);
     }
   }
-  const double rollout_seconds = Seconds(start);
-  const RolloutBatch batch = ConcatenateRollouts(parts);
+  const Clock rolled_out = Clock::Now();
+  FinishValueFit();  // the previous batch's
+  const std::optional<ValueFitResult> fitted = std::exchange(finished_fit_, std::nullopt);
+  RolloutBatch batch = ConcatenateRollouts(parts);
   parts.clear();
   const Eigen::Index n = batch.size();
 
@@ -132,14 +149,30 @@ IterationStats TrpoTrainer::Iterate() {
     advantages = (advantages.array() - mean) / (std + 1e-8);
   }
 
+  const Clock advantaged = Clock::Now();
   const PolicyStepResult step = TrpoPolicyStep(
       policy_, batch.observations, batch.actions, advantages, config_,
       DeriveSeed({config_.seed, it, static_cast<uint64_t>(RandomStream::kFvpSubsample)}));
-  const double value_loss = FitValue(
-      value_, value_adam_, batch.observations, gae.returns, config_.value_epochs,
-      config_.value_minibatch,
-      DeriveSeed({config_.seed, it, static_cast<uint64_t>(RandomStream::kValueMinibatch)}));
+  const Clock stepped = Clock::Now();
+  // the value fit runs beside the next rollout, on its own copy of the batch
+  value_fit_ = std::async(
+      std::launch::async,
+      [this, observations = std::move(batch.observations), returns = gae.returns,
+       seed = DeriveSeed({config_.seed, it, static_cast<uint64_t>(RandomStream::kValueMinibatch)})] {
+        const Clock start = Clock::Now();
+        timespec cpu0{}, cpu1{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
+        ValueFitResult r;
+        r.loss = FitValue(value_, value_adam_, observations, returns, config_.value_epochs,
+                          config_.value_minibatch, seed);
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
+        r.seconds = Clock::Now().wall - start.wall;
+        r.cpu_seconds = static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) +
+                        1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec);
+        return r;
+      });
   normalizer_.Merge(batch.raw_statistics);
+  const Clock end = Clock::Now();
   ++iteration_;
   total_steps_ += n;
 
@@ -163,14 +196,22 @@ IterationStats TrpoTrainer::Iterate() {
   stats.surrogate_improvement = step.surrogate_improvement;
   stats.step_accepted = step.accepted;
   stats.entropy = policy_.Entropy();
-  stats.value_loss = value_loss;
-  stats.rollout_seconds = rollout_seconds;
-  stats.seconds = Seconds(start);
+  stats.value_loss = fitted ? fitted->loss : nan;
+  stats.value_fit_seconds = fitted ? fitted->seconds : 0;
+  stats.value_fit_cpu_seconds = fitted ? fitted->cpu_seconds : 0;
+  stats.rollout_seconds = rolled_out.wall - start.wall;
+  stats.advantage_seconds = advantaged.wall - rolled_out.wall;
+  stats.policy_step_seconds = end.wall - advantaged.wall;
+  stats.rollout_cpu_seconds = rolled_out.cpu - start.cpu;
+  stats.advantage_cpu_seconds = advantaged.cpu - rolled_out.cpu;
+  stats.policy_step_cpu_seconds = stepped.cpu - advantaged.cpu;
+  stats.seconds = end.wall - start.wall;
   stats.steps_per_second = static_cast<double>(n) / stats.seconds;
   return stats;
 }
 
 PolicyModel TrpoTrainer::MakePolicyModel(bool include_value) const {
+  FinishValueFit();
   std::optional<ValueNetwork> value;
   if (include_value) {
     value = value_;
@@ -192,6 +233,7 @@ void TrpoTrainer::CheckSizes(int observation_size, int action_size, const std::s
 }
 
 void TrpoTrainer::InitializeFrom(const PolicyModel& previous_stage, ValueInit value) {
+  FinishValueFit();
   CheckSizes(previous_stage.ObservationSize(), previous_stage.ActionSize(),
              "TrpoTrainer::InitializeFrom: the previous stage's model");
   policy_ = previous_stage.policy();

@@ -4,7 +4,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <future>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,11 +31,25 @@ struct IterationStats {
   double kl = 0;                     ///< mean KL(old || new) of the accepted step (0: rejected)
   double entropy = 0;                ///< policy entropy after the step, nats
   double surrogate_improvement = 0;  ///< L(new) − L(old) on the batch
-  double value_loss = 0;             ///< value fit: mean squared error of the last epoch
+  /// value fit: mean squared error of the last epoch of the fit on the previous iteration's
+  /// batch, which ran beside this iteration's rollout; NaN in a run's first iteration
+  double value_loss = 0;
   bool step_accepted = false;        ///< the line search found a step
   double steps_per_second = 0;       ///< batch steps / seconds
   double seconds = 0;                ///< wall time of the whole iteration
   double rollout_seconds = 0;        ///< of which collecting experience
+  /// of which waiting for the previous value fit, concatenation, value predictions and GAE
+  double advantage_seconds = 0;
+  double policy_step_seconds = 0;    ///< of which the trust-region policy step
+  /// CPU time of the process over the same parts (all threads), s: a part that keeps both
+  /// cores busy shows twice its wall time; the rollout's includes the value fit beside it
+  double rollout_cpu_seconds = 0;
+  double advantage_cpu_seconds = 0;
+  double policy_step_cpu_seconds = 0;
+  /// the value fit reported in value_loss: its own wall and thread CPU time, s (it ran beside
+  /// the rollout, so its wall time is not part of `seconds`)
+  double value_fit_seconds = 0;
+  double value_fit_cpu_seconds = 0;
 };
 
 /// TRPO with a Gaussian policy and a learned baseline, one environment per worker thread.
@@ -54,7 +70,11 @@ struct IterationStats {
 /// raw observations of that iteration (worker statistics merged in worker order).
 ///
 /// Threads: all members on one (training) thread; Iterate() runs the workers on its own
-/// std::threads and joins them before returning.
+/// std::threads and joins them before returning; the policy step runs on
+/// config.update_threads threads (SplitPolicy), also joined. The value fit of an iteration's
+/// batch runs on one more thread beside the next iteration's rollout, which does not read the
+/// value network; the next GAE, value(), checkpoints and exports wait for it. It reads only its
+/// own copy of the batch, so a run is the same whatever the scheduling.
 class TrpoTrainer {
  public:
   /// Makes the environment of worker w (0-based). Called on the constructing thread, in worker
@@ -81,9 +101,23 @@ class TrpoTrainer {
   int ObservationSize() const { return observation_size_; }
   int ActionSize() const { return action_size_; }
   const GaussianPolicy& policy() const { return policy_; }
-  const ValueNetwork& value() const { return value_; }
+  /// The value network after the last iteration's fit (waits for it).
+  const ValueNetwork& value() const {
+    FinishValueFit();
+    return value_;
+  }
   const RunningNormalizer& normalizer() const { return normalizer_; }
-  const Adam& value_optimizer() const { return value_adam_; }
+  const Adam& value_optimizer() const {
+    FinishValueFit();
+    return value_adam_;
+  }
+  /// The run's settings as the caller stored them (a JSON text: environment options), saved in
+  /// every checkpoint so that a resume needs no options; empty for format-1 checkpoints.
+  const std::string& settings() const { return settings_; }
+  void SetSettings(std::string settings) { settings_ = std::move(settings); }
+  /// The settings stored in the checkpoint at `path` (see settings()), read before the
+  /// environments are made. Throws std::runtime_error as FromCheckpoint does.
+  static std::string CheckpointSettings(const std::string& path);
 
   /// The deployable bundle (policy, normalizer; the value network if asked), tagged with
   /// config.observation_spec_version.
@@ -122,6 +156,12 @@ class TrpoTrainer {
   void CheckSizes(int observation_size, int action_size, const std::string& what) const;
   // a fresh value network and optimiser from the config's initialisation stream
   void ResetValueNetwork();
+  // what the value fit beside the rollout reports
+  struct ValueFitResult {
+    double loss = 0, seconds = 0, cpu_seconds = 0;
+  };
+  // waits for the value fit still running, if any, and keeps its result in finished_fit_
+  void FinishValueFit() const;
 
   TrpoConfig config_;
   EnvironmentFactory factory_;
@@ -134,6 +174,11 @@ class TrpoTrainer {
   RunningNormalizer normalizer_;
   int iteration_ = 0;
   int64_t total_steps_ = 0;
+  std::string settings_;
+  mutable std::future<ValueFitResult> value_fit_;
+  // the last finished fit, not yet reported by Iterate (saved in checkpoints: a resumed run
+  // reports what the uninterrupted one would)
+  mutable std::optional<ValueFitResult> finished_fit_;
 };
 
 }  // namespace exo

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/learn/seed.h"
+#include "core/learn/split_policy.h"
 
 namespace exo {
 namespace {
@@ -72,13 +73,14 @@ PolicyStepResult TrpoPolicyStep(GaussianPolicy& policy, const Eigen::MatrixXf& o
   if (n == 0) {
     return result;
   }
+  SplitPolicy split(policy, config.update_threads);
   const Eigen::VectorXf old_parameters = policy.Parameters();
   const Eigen::VectorXf old_log_std = policy.log_std();
-  const Eigen::MatrixXf old_mean = policy.ForwardMean(observations);
+  const Eigen::MatrixXf old_mean = split.ForwardMean(observations);
   const Eigen::VectorXd old_log_prob = policy.LogProb(old_mean, actions);
   // at θ_old the ratio is 1: ∇L = (1/N) Σ A_i ∇ log π(a_i | s_i)
   const Eigen::VectorXf gradient =
-      policy.LogProbGradient(actions, advantages / static_cast<double>(n));
+      split.LogProbGradient(actions, advantages / static_cast<double>(n));
   if (!gradient.allFinite() || gradient.squaredNorm() == 0.0f) {
     return result;
   }
@@ -86,11 +88,11 @@ PolicyStepResult TrpoPolicyStep(GaussianPolicy& policy, const Eigen::MatrixXf& o
   const auto fvp_count = std::max<Eigen::Index>(
       1, static_cast<Eigen::Index>(std::ceil(config.fvp_fraction * static_cast<double>(n))));
   if (fvp_count < n) {
-    policy.ForwardMean(SelectColumns(observations, RandomSubset(n, fvp_count, subsample_seed)));
+    split.ForwardMean(SelectColumns(observations, RandomSubset(n, fvp_count, subsample_seed)));
   }  // else the full batch is still cached from the gradient
   const auto damping = static_cast<float>(config.cg_damping);
   auto fvp = [&](const Eigen::VectorXf& v) -> Eigen::VectorXf {
-    return policy.FisherVectorProduct(v) + damping * v;
+    return split.FisherVectorProduct(v) + damping * v;
   };
   const Eigen::VectorXf direction = ConjugateGradient(fvp, gradient, config.cg_iterations);
   const double curvature = direction.cast<double>().dot(fvp(direction).cast<double>());
@@ -103,8 +105,9 @@ PolicyStepResult TrpoPolicyStep(GaussianPolicy& policy, const Eigen::MatrixXf& o
   result.expected_improvement = gradient.cast<double>().dot(full_step.cast<double>());
 
   auto evaluate = [&](const Eigen::VectorXf& parameters) {
-    policy.SetParameters(parameters);
-    const Eigen::MatrixXf& mean = policy.ForwardMean(observations);
+    split.SetParameters(parameters);
+    policy.SetParameters(parameters);  // its log-std: LogProb's
+    const Eigen::MatrixXf& mean = split.ForwardMean(observations);
     const Eigen::VectorXd ratio = (policy.LogProb(mean, actions) - old_log_prob).array().exp();
     const double surrogate = ratio.dot(advantages) / static_cast<double>(n);
     const double baseline = advantages.sum() / static_cast<double>(n);

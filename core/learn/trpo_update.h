@@ -33,7 +33,8 @@ struct PolicyStepResult {
 /// advantages already normalised if wanted): g = ∇ mean(ratio·A), x ≈ (F + damping I)⁻¹ g by
 /// conjugate gradient with FVPs on a subsample of config.fvp_fraction of the columns (chosen
 /// with `subsample_seed`), full step sqrt(2 max_kl / xᵀ(F + damping I)x)·x, then halving until
-/// KL ≤ max_kl and the surrogate improves. Training thread only.
+/// KL ≤ max_kl and the surrogate improves. The batch passes run on config.update_threads
+/// threads (SplitPolicy). Training thread only.
 PolicyStepResult TrpoPolicyStep(GaussianPolicy& policy, const Eigen::MatrixXf& observations,
                                 const Eigen::MatrixXf& actions, const Eigen::VectorXd& advantages,
                                 const TrpoConfig& config, uint64_t subsample_seed);

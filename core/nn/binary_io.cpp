@@ -179,6 +179,13 @@ void WriteEnvelopedFile(const std::string& path, std::string_view magic, uint32_
 
 std::string ReadEnvelopedFile(const std::string& path, std::string_view magic,
                               uint32_t supported_version, std::string_view kind) {
+  uint32_t version = 0;
+  return ReadEnvelopedFile(path, magic, supported_version, supported_version, kind, &version);
+}
+
+std::string ReadEnvelopedFile(const std::string& path, std::string_view magic,
+                              uint32_t oldest_version, uint32_t newest_version,
+                              std::string_view kind, uint32_t* file_version) {
   const std::string context = FileContext(kind, path);
   auto fail = [&](const std::string& what) { throw std::runtime_error(context + ": " + what); };
   std::error_code ec;
@@ -205,10 +212,15 @@ std::string ReadEnvelopedFile(const std::string& path, std::string_view magic,
   const uint32_t version = header.U32();
   const uint64_t payload_size = header.U64();
   const uint32_t stored_crc = header.U32();
-  if (version != supported_version) {
-    fail("wrong format version (found " + std::to_string(version) + ", supported " +
-         std::to_string(supported_version) + ")");
+  if (version < oldest_version || version > newest_version) {
+    const std::string supported =
+        oldest_version == newest_version
+            ? std::to_string(newest_version)
+            : std::to_string(oldest_version) + ".." + std::to_string(newest_version);
+    fail("wrong format version (found " + std::to_string(version) + ", supported " + supported +
+         ")");
   }
+  *file_version = version;
   const uint64_t expected = kEnvelopeHeaderSize + payload_size;
   if (bytes.size() < expected) {
     fail("truncated (expected " + std::to_string(expected) + " bytes, got " +

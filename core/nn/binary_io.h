@@ -87,6 +87,11 @@ void WriteEnvelopedFile(const std::string& path, std::string_view magic, uint32_
 /// bad magic, wrong format version (found X, supported Y), trailing bytes, checksum mismatch.
 std::string ReadEnvelopedFile(const std::string& path, std::string_view magic,
                               uint32_t supported_version, std::string_view kind);
+/// As above for a format that reads versions oldest..newest; the file's version goes to
+/// `*version`. The message for another version names the supported range.
+std::string ReadEnvelopedFile(const std::string& path, std::string_view magic,
+                              uint32_t oldest_version, uint32_t newest_version,
+                              std::string_view kind, uint32_t* version);
 
 /// "<kind> '<path>'", the prefix of every message about a file.
 std::string FileContext(std::string_view kind, const std::string& path);

@@ -149,6 +149,7 @@ bool SessionRunner::Tick() {
   SafetyVerdict verdict;
   if (!paused_) {
     wearer_.Compute(in, &targets_);
+    KeepWearerAim(&targets_);  // the wearer's own hip and knee torque pulls toward it
     hold = controller_.Compute(in, &targets_, &control_flags) == ControlStatus::kHold;
     if (hold) {
       // the controller could not command: its exo joints keep their position this tick
@@ -179,8 +180,8 @@ bool SessionRunner::Tick() {
   s.cop = {state_.cop.x(), state_.cop.y()};
   s.support_centre = {state_.support_centre.x(), state_.support_centre.y()};
   s.zmp_support_scale = state_.zmp_support_scale;
-  s.zmp_margin_m = state_.zmp_margin_m;
   s.cop_support_scale = state_.cop_support_scale;
+  s.zmp_margin_m = state_.zmp_margin_m;
   s.xcom_margin_m = state_.xcom_margin_m;
   s.support_points = static_cast<int>(state_.support.size());
   s.pelvis_x_m = state_.pelvis_pos.x();

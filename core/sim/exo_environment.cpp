@@ -13,22 +13,14 @@ SimConfig WithStageFriction(SimConfig sim, const StageConfig& stage) {
 
 }  // namespace
 
-RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x, double balance_shaping_m) {
+RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x) {
   RewardTerms r;
   double error = 0;
   for (std::size_t i = 0; i < kJointCount; ++i) error += std::abs(sim.JointAngle(i) - sim.Reference().q[i]);
   r.r_h = std::exp(-0.5 * error);
   r.r_f = 0.5 * (sim.PelvisPosition().x() - previous_x);
   const BalanceState& balance = sim.Balance();
-  if (r.r_f <= 0.005) {
-    r.r_b = 0;
-  } else if (balance_shaping_m > 0) {
-    // no loaded contact: the margin is -inf, so is the reward's exponent
-    const double outside = std::max(0.0, -balance.zmp_margin);
-    r.r_b = std::exp(-(outside / balance_shaping_m) * (outside / balance_shaping_m));
-  } else {
-    r.r_b = balance.balanced ? 1.0 : 0.0;
-  }
+  r.r_b = r.r_f > 0.005 && balance.balanced ? 1.0 : 0.0;
   const InteractionForceModel& f = sim.Interaction();
   const double fx = f.Magnitude(), fmax = f.FMax();
   r.r_s = fx < f.Config().f_min ? 1.0 : std::pow(std::max(0.0, (fmax - fx) / fmax), 3);
@@ -36,7 +28,10 @@ RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x, double b
 }
 
 ExoEnvironment::ExoEnvironment(ExoEnvironmentConfig config, std::shared_ptr<const ReferenceGait> gait)
-    : config_(config), sim_(WithStageFriction(config.sim, config.stage), std::move(gait)) {
+    : config_(config),
+      sim_(WithStageFriction(config.sim, config.stage), std::move(gait)),
+      position_(config.learned_gait),
+      admittance_(AdmittanceParams{}, config.learned_gait) {
   max_steps_ = static_cast<int>(std::lround(config_.episode_seconds / config_.sim.control_dt));
 }
 
@@ -45,10 +40,16 @@ void ExoEnvironment::Reset(uint64_t seed, float* observation) {
   std::uniform_real_distribution<double> unit(0, 1);
   const double phase = unit(rng_) < config_.reference_start_share ? unit(rng_) : 0.0;
   if (config_.assist_strength) sim_.SetAssistStrength(config_.assist_strength());
-  if (config_.friction_low > 0) {
-    sim_.SetFriction(std::uniform_real_distribution<double>(config_.friction_low, config_.stage.friction)(rng_));
+  driver_ = ExoDriver::kBdmg;
+  if (config_.position_share + config_.admittance_share > 0) {
+    const double u = unit(rng_);
+    if (u < config_.position_share) {
+      driver_ = ExoDriver::kPosition;
+    } else if (u < config_.position_share + config_.admittance_share) {
+      driver_ = ExoDriver::kAdmittance;
+    }
   }
-  exo_position_ = config_.exo_position_share > 0 && unit(rng_) < config_.exo_position_share;
+  admittance_.Reset();
   sim_.Reset(phase);
   steps_ = 0;
   heading_ = PelvisYaw();
@@ -80,6 +81,7 @@ bool ExoEnvironment::OverSpeed() const {
 void ExoEnvironment::Observe(float* observation) {
   sim_.FillState(&state_);
   BuildObservation(state_, sim_.Reference(), sim_.Phase(), observation);
+  std::copy(observation, observation + kObservationSize, observation_.begin());
 }
 
 StepResult ExoEnvironment::Step(const float* action, float* observation) {
@@ -99,9 +101,17 @@ StepResult ExoEnvironment::Step(const float* action, float* observation) {
   const double force_before = sim_.Interaction().Magnitude();
   const uint32_t ended_before = sim_.Interaction().EndedCount();
   ActionToTargets(sim_.Reference(), action, &targets_);
-  if (exo_position_) ExoReferenceTargets(sim_.Reference(), &targets_);  // as PositionController
+  KeepWearerAim(&targets_);
+  if (driver_ != ExoDriver::kBdmg) {
+    const ControlInput in{state_, sim_.Reference(), sim_.Phase(), observation_.data(),
+                          config_.sim.control_dt};
+    uint32_t flags = 0;
+    Controller& driver = driver_ == ExoDriver::kPosition ? static_cast<Controller&>(position_)
+                                                         : static_cast<Controller&>(admittance_);
+    driver.Compute(in, &targets_, &flags);  // kHold only for a non-finite state: the sim ends it
+  }
   const TickStatus status = sim_.Step(targets_);
-  last_ = ComputeRewards(sim_, previous_x, config_.balance_shaping_m);
+  last_ = ComputeRewards(sim_, previous_x);
   if (config_.yield_shaping_n > 0) {
     const InteractionForceModel& f = sim_.Interaction();
     const bool timed_out = f.EndedCount() != ended_before && f.LastEnd() == InteractionEnd::kTimeout;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <random>
 
+#include "core/control/admittance_controller.h"
 #include "core/sim/curriculum.h"
 #include "core/sim/environment.h"
 #include "core/sim/exo_simulation.h"
@@ -29,11 +30,11 @@ struct RewardTerms {
 };
 
 /// Computes the reward terms after a step; `previous_x` is the pelvis x before it.
-/// `balance_shaping_m` = 0 is the paper's binary r_b. A positive value (m) is a training
-/// decision, not in the paper: r_b = exp(-(d/σ)²) while the pelvis advances as fast, d the
-/// distance of the ZMP outside the support polygon (0 inside), σ this value. It was tried
-/// (session 5) while b was ZMP-based and almost always 0, so the binary r_b paid nothing.
-RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x, double balance_shaping_m = 0);
+RewardTerms ComputeRewards(const ExoSimulation& sim, double previous_x);
+
+/// What drives the exoskeleton's four joints in a training episode. The policy's own outputs
+/// for those joints are then the wearer's aim (its own hip and knee torque, WearerMuscles).
+enum class ExoDriver { kBdmg, kPosition, kAdmittance };
 
 /// Settings of the environment.
 struct ExoEnvironmentConfig {
@@ -55,17 +56,15 @@ struct ExoEnvironmentConfig {
   double heading_limit_rad = 0;  ///< end beyond ±this heading about +x, rad; 0 = off
   double min_speed_mps = 0;      ///< end below this walking speed along +x, m/s; 0 = off
   double course_filter_s = 1.0;  ///< time constant of the walking heading and speed, s
-  /// Training only: each episode's ground friction is drawn uniformly from [friction_low, the
-  /// stage's friction]; 0 = the stage's friction. Not in the paper: a stage-4 policy trained at
-  /// 1.7 alone fell in 45 % of the episodes at 1.0 (model card).
-  double friction_low = 0;
-  /// Training only: σ of the shaped r_b (ComputeRewards), m; 0 = the paper's binary r_b.
-  double balance_shaping_m = 0;
-  /// Training only: share of episodes in which the exoskeleton's four joints track the
-  /// reference (position control) whatever the policy commands for them, so that the policy's
-  /// other 26 joints, the wearer model under every controller, learn to keep the balance when
-  /// the exoskeleton does not follow them. Not in the paper; 0 = off.
-  double exo_position_share = 0;
+  /// Training only: shares of episodes in which position control (position_share) or admittance
+  /// control (admittance_share) drives the exoskeleton's four joints on `learned_gait`, whatever
+  /// the policy commands for them; the rest the BDMG's own outputs drive. The policy is the
+  /// wearer model under every controller (DESIGN "The wearer"), so it must keep its balance
+  /// when the exoskeleton does not follow it. Not in the paper; 0 = off.
+  double position_share = 0;
+  double admittance_share = 0;
+  /// The trajectory of the position- and admittance-driven episodes; null: the reference clip.
+  std::shared_ptr<const ExoTrajectory> learned_gait;
   /// Training only: the stage-4 interaction forces' initial F_r is uniform in ±min(this, the
   /// segment's f_max), N; 0 = ±f_max (§5.2 says "random" and no more). Smaller pushes are
   /// where yielding pays: from 150 N up r_s is at most 0.125 whatever the policy does.
@@ -98,8 +97,8 @@ class ExoEnvironment final : public Environment {
   /// Reward terms of the last step.
   const RewardTerms& LastRewards() const { return last_; }
   ExoSimulation& Simulation() { return sim_; }
-  /// Whether this episode's exo joints track the reference (exo_position_share).
-  bool ExoPositionEpisode() const { return exo_position_; }
+  /// What drives this episode's exo joints (position_share, admittance_share).
+  ExoDriver Driver() const { return driver_; }
 
  private:
   void Observe(float* observation);
@@ -115,7 +114,10 @@ class ExoEnvironment final : public Environment {
   RewardTerms last_;
   int steps_ = 0, max_steps_ = 0;
   double heading_ = 0, speed_ = 0;  // walking heading (rad) and speed (m/s)
-  bool exo_position_ = false;       // this episode's exo joints track the reference
+  ExoDriver driver_ = ExoDriver::kBdmg;
+  PositionController position_;
+  AdmittanceController admittance_;
+  std::array<float, kObservationSize> observation_{};  // the last observation, for ControlInput
 };
 
 }  // namespace exo

@@ -39,6 +39,9 @@ void SimConfig::Validate() const {
   Check(control_dt >= 0.005 && control_dt <= 0.1, "control_dt", control_dt, "[0.005, 0.1] s");
   Check(fall_height_m > 0.1 && fall_height_m < 0.9, "fall_height_m", fall_height_m, "(0.1, 0.9) m");
   Check(assist.strength >= 0 && assist.strength <= 1, "assist.strength", assist.strength, "[0, 1]");
+  Check(wearer.strength >= 0 && wearer.strength <= 1, "wearer.strength", wearer.strength,
+        "[0, 1] (share of a healthy adult's hip and knee torque)");
+  Check(wearer.body_mass_kg > 0, "wearer.body_mass_kg", wearer.body_mass_kg, "> 0");
   Check(drive.peak_torque_nm > 0, "drive.peak_torque_nm", drive.peak_torque_nm, "> 0");
   Check(drive.no_load_speed_rad_s > 0, "drive.no_load_speed_rad_s", drive.no_load_speed_rad_s, "> 0");
 }
@@ -136,6 +139,7 @@ void ExoSimulation::Reset(double phase) {
   interaction_.Stop();
   for (ActivePush& p : pushes_) p.active = false;
   applied_force_.setZero();
+  wearer_torque_.fill(0.0);
   balance_.Reset();
   balance_.Update(m, d, applied_force_);
   scheduler_.Reset(protocol_seed_);
@@ -151,8 +155,27 @@ void ExoSimulation::SetProtocol(const Protocol& protocol, uint64_t seed) {
   scheduler_.Reset(seed);
 }
 
+void ExoSimulation::SetWearerStrength(double strength) {
+  Check(strength >= 0 && strength <= 1, "wearer.strength", strength, "[0, 1]");
+  config_.wearer.strength = strength;
+}
+
 void ExoSimulation::ComputeTorques(const JointTargets& t) {
   mjData* d = data_.get();
+  // the wearer's own muscles on the shared joints, in parallel with the drives
+  const WearerMuscles& w = config_.wearer;
+  const bool wearer_acts = t.has_wearer_aim && w.strength > 0;
+  const double w_limit = w.TorqueLimitNm();
+  for (std::size_t e = 0; e < kExoJointCount; ++e) {
+    const std::size_t i = kExoJointIndex[e];
+    const double q = d->qpos[qpos_adr_[i]], qd = d->qvel[dof_adr_[i]];
+    wearer_torque_[e] =
+        wearer_acts ? std::clamp(w.strength * (w.stiffness_nm_per_rad * (t.wearer_q[e] - q) +
+                                               w.damping_nms_per_rad * (t.wearer_qd[e] - qd)),
+                                 -w_limit, w_limit)
+                    : 0.0;
+    d->qfrc_applied[dof_adr_[i]] = wearer_torque_[e];
+  }
   for (std::size_t i = 0; i < kJointCount; ++i) {
     const double q = d->qpos[qpos_adr_[i]], qd = d->qvel[dof_adr_[i]];
     // -kd qd is the joint damping (MuJoCo, implicit: stable at 5 ms for light segments and
@@ -339,6 +362,7 @@ void ExoSimulation::FillState(RobotState* s) const {
   s->support = b.support;
   s->support_centre = b.support_centre;
   s->zmp_support_scale = b.support_scale;
+  s->cop_support_scale = b.cop_support_scale;
   s->zmp_margin_m = b.zmp_margin;
   s->xcom_margin_m = b.xcom_margin;
   s->xcom = b.xcom;
@@ -351,7 +375,7 @@ void ExoSimulation::FillState(RobotState* s) const {
   s->perturbed = perturbed_tick_;
   s->fallen = fallen_;
   s->touchdowns = touchdowns_.Count();
+  s->wearer_torque_nm = wearer_torque_;
 }
 
 }  // namespace exo
-  s->cop_support_scale = b.cop_support_scale;

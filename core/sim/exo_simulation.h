@@ -20,6 +20,10 @@
 
 namespace exo {
 
+/// The wearer's body mass in the model (paper Table 8, the human rows), kg; the exoskeleton
+/// adds 21 kg.
+inline constexpr double kTable8HumanMassKg = 74.25;
+
 /// Limits of one exoskeleton drive (hip_y and knee_y): a harmonic-drive joint actuator of the
 /// class used in research exoskeletons. Torque falls linearly to 0 at the no-load speed when
 /// the motor drives in the direction of motion; braking has the full torque.
@@ -39,6 +43,26 @@ struct TrainingAssist {
   double velocity_damping_ns_per_m = 400; ///< horizontal pelvis velocity error → force
 };
 
+/// The wearer's own hip and knee muscles on the four shared joints: a PD toward the wearer's
+/// aim (JointTargets::wearer_q, the wearer model's targets for those joints) in parallel with
+/// the exoskeleton's drives, bounded by a torque limit. Its size is `strength`, the share of a
+/// healthy adult's hip and knee torque in walking: about 1 N m per kg of body mass at hip and
+/// knee (Winter, Biomechanics and Motor Control of Human Movement, 4th ed. 2009, ch. 5: peak
+/// sagittal moments of normal gait). 0 is the passive patient whom the exoskeleton carries
+/// alone (Luo et al., JNER 2023). Stiffness and limit scale with strength. The strap (§5.2) is
+/// the coupling through which this torque reaches the exoskeleton: the cuffs measure it over
+/// the segment's lever (WearerCuffForce).
+struct WearerMuscles {
+  double strength = 1.0;                   ///< share of a healthy adult's torque, [0, 1]
+  double stiffness_nm_per_rad = 540;       ///< PD stiffness at full strength, N m/rad
+  double damping_nms_per_rad = 54;         ///< PD damping at full strength, N m s/rad
+  double torque_per_kg_nm = 1.0;           ///< torque limit at full strength, N m per kg
+  double body_mass_kg = kTable8HumanMassKg;  ///< the wearer's body mass, kg (not the exo's)
+
+  /// Torque limit at this strength, N m.
+  double TorqueLimitNm() const { return strength * torque_per_kg_nm * body_mass_kg; }
+};
+
 /// Simulation settings. Rates: physics step from the MJCF (5 ms), control step control_dt.
 struct SimConfig {
   std::string model_path = DefaultModelPath();
@@ -53,6 +77,7 @@ struct SimConfig {
   InteractionForceConfig force;
   BalanceConfig balance;
   TrainingAssist assist;
+  WearerMuscles wearer;
 
   /// Throws std::invalid_argument naming the field, value and range if a value is out of range.
   void Validate() const;
@@ -84,6 +109,11 @@ class ExoSimulation {
   /// Net torque of exo joint `joint` (model index) in the last physics step, N m: the PD law
   /// including its damping, within the drive's peak torque and torque-speed line.
   double DriveTorque(std::size_t joint) const { return drive_torque_[joint]; }
+  /// The wearer's own torque on exo joint `e` in the last physics step, N m (WearerMuscles).
+  double WearerTorque(ExoJoint e) const { return wearer_torque_[static_cast<std::size_t>(e)]; }
+  /// Sets the wearer's strength, [0, 1] (WearerMuscles::strength); next step. Throws
+  /// std::invalid_argument out of range.
+  void SetWearerStrength(double strength);
 
   /// Copies the measured state for a controller. No allocation.
   void FillState(RobotState* state) const;
@@ -153,6 +183,7 @@ class ExoSimulation {
   PerturbationScheduler scheduler_;
   std::array<int, kJointCount> qpos_adr_{}, dof_adr_{}, actuator_{};
   std::array<double, kJointCount> kp_{}, kd_{}, torque_limit_{}, drive_torque_{};
+  std::array<double, kExoJointCount> wearer_torque_{};
   std::array<int, 5> segment_body_{}, segment_site_{};
   std::vector<bool> geom_is_foot_;
   std::array<ActivePush, PerturbationScheduler::kMaxEvents> pushes_{};

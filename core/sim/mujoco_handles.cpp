@@ -45,6 +45,9 @@ MjDataPtr MakeData(const mjModel* m) {
 }
 
 std::string DefaultModelPath() { return std::string(EXO_RESOURCE_DIR) + "/model/exo_human.xml"; }
+std::string DefaultLearnedGaitPath() {
+  return std::string(EXO_RESOURCE_DIR) + "/gait/learned_exo_gait.json";
+}
 std::string DefaultGaitPath() {
   return std::string(EXO_RESOURCE_DIR) + "/gait/humanoid3d_walk.txt";
 }

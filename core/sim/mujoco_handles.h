@@ -30,5 +30,8 @@ MjDataPtr MakeData(const mjModel* m);
 std::string DefaultModelPath();
 /// Path of the reference walking clip shipped in resources/.
 std::string DefaultGaitPath();
+/// Path of position control's shipped learned gait (resources/gait/learned_exo_gait.json,
+/// core/gait/exo_trajectory.h).
+std::string DefaultLearnedGaitPath();
 
 }  // namespace exo

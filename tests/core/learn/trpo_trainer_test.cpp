@@ -65,7 +65,7 @@ bool SameStats(const IterationStats& a, const IterationStats& b) {
          same(a.mean_episode_return, b.mean_episode_return) &&
          same(a.mean_episode_length, b.mean_episode_length) &&
          a.episodes_finished == b.episodes_finished && a.kl == b.kl && a.entropy == b.entropy &&
-         a.surrogate_improvement == b.surrogate_improvement && a.value_loss == b.value_loss &&
+         a.surrogate_improvement == b.surrogate_improvement && same(a.value_loss, b.value_loss) &&
          a.step_accepted == b.step_accepted;
 }
 
@@ -149,9 +149,13 @@ class TrpoTrainerTest : public QObject {
       TrpoTrainer first(SmallConfig(3), PointMassFactory());
       first.Iterate();
       first.Iterate();
+      first.SetSettings(R"({"heading-limit":"0.4"})");
       first.SaveCheckpoint(path);
     }
+    // the run's settings travel with the checkpoint, readable before the environments exist
+    QCOMPARE(TrpoTrainer::CheckpointSettings(path), std::string(R"({"heading-limit":"0.4"})"));
     std::unique_ptr<TrpoTrainer> resumed = TrpoTrainer::FromCheckpoint(path, PointMassFactory());
+    QCOMPARE(resumed->settings(), std::string(R"({"heading-limit":"0.4"})"));
     QCOMPARE(resumed->iteration(), 2);
     QCOMPARE(resumed->total_steps(), int64_t{4000});
     QCOMPARE(resumed->config().max_kl, 0.02);

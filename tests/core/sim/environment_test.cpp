@@ -250,25 +250,6 @@ class EnvironmentTest : public QObject {
     QCOMPARE(ComputeRewards(sim, sim.PelvisPosition().x() - 0.05).r_b, 0.0);
   }
 
-  // --balance-shaping σ: r_b = exp(-(d/σ)²) for a ZMP d outside the polygon, 1 inside, and still
-  // nothing below the walking speed
-  void shapedBalanceReward() {
-    constexpr double kSigma = 0.05;
-    ExoSimulation standing(SimConfig{}, test::StandingGait(test::kQuietStanceLean));
-    for (int i = 0; i < 25; ++i) standing.Step(test::StandingTargets(test::kQuietStanceLean));
-    QVERIFY(standing.Balance().zmp_margin > 0);
-    QCOMPARE(ComputeRewards(standing, standing.PelvisPosition().x() - 0.02, kSigma).r_b, 1.0);
-    QCOMPARE(ComputeRewards(standing, standing.PelvisPosition().x(), kSigma).r_b, 0.0);
-
-    ExoSimulation walking(SimConfig{}, test::WalkingGait());
-    StepReferenceWhile(walking, 200, [](const BalanceState& b) { return b.zmp_margin > -0.01 || b.support_points == 0; });
-    const double d = -walking.Balance().zmp_margin;
-    QVERIFY2(d >= 0.01 && std::isfinite(d), qPrintable(QString::number(d)));
-    const double r_b = ComputeRewards(walking, walking.PelvisPosition().x() - 0.02, kSigma).r_b;
-    QVERIFY2(std::abs(r_b - std::exp(-(d / kSigma) * (d / kSigma))) < 1e-12, qPrintable(QString::number(r_b)));
-    QVERIFY(r_b < 1.0);
-  }
-
   void complianceRewardByHand_data() {
     QTest::addColumn<ForceLeg>("leg");
     QTest::addColumn<double>("f_r");
@@ -488,77 +469,54 @@ class EnvironmentTest : public QObject {
     }
   }
 
-  // --friction-low: each episode's floor friction is drawn from [low, the stage's], the same for
-  // the same seed; off, every episode has the stage's friction
-  void episodeFrictionIsDrawnFromTheRange() {
-    ExoEnvironmentConfig c = Config(4);
-    c.friction_low = 1.0;
-    ExoEnvironment env(c, test::StandingGait(test::kQuietStanceLean));
-    const mjModel* m = env.Simulation().Model();
-    const int floor = mj_name2id(m, mjOBJ_GEOM, "floor");
-    Obs o;
-    double lowest = 3, highest = 0;
-    for (uint64_t seed = 1; seed <= 20; ++seed) {
-      env.Reset(seed, o.data());
-      const double f = env.Simulation().Config().friction;
-      QCOMPARE(m->geom_friction[3 * floor], f);
-      lowest = std::min(lowest, f);
-      highest = std::max(highest, f);
-    }
-    QVERIFY2(lowest >= 1.0 && lowest < 1.2 && highest <= 1.7 && highest > 1.5,
-             qPrintable(QString("%1 .. %2").arg(lowest).arg(highest)));
-    env.Reset(7, o.data());
-    const double again = env.Simulation().Config().friction;
-    env.Reset(8, o.data());
-    env.Reset(7, o.data());
-    QCOMPARE(env.Simulation().Config().friction, again);
-
-    ExoEnvironment fixed(Config(4), test::StandingGait(test::kQuietStanceLean));
-    fixed.Reset(7, o.data());
-    QCOMPARE(fixed.Simulation().Config().friction, 1.7);
-  }
-
-  // --exo-position-share: in such an episode the exo joints track the reference whatever the
-  // policy commands for them; the wearer's joints still follow the policy
-  void exoPositionEpisodesIgnoreTheExoCommands() {
+  // position- and admittance-driven episodes: the exo joints follow the controller whatever the
+  // policy commands for them; the policy's exo outputs are then the wearer's aim, felt through
+  // the wearer's own torque only when the wearer has strength
+  void controllerDrivenEpisodesTakeTheExoCommandsAsTheWearersAim() {
     Act zero{}, exo{}, wearer{};
     exo[kExoJointIndex[0]] = 1.0f;               // right hip target +kActionPositionScale
     exo[kJointCount + kExoJointIndex[2]] = 1.0f;  // right knee target velocity
     wearer[0] = 1.0f;                             // chest x
-    // whether the two actions lead to different states (share 0 or 1: every episode alike)
-    const auto differs = [&](double share, const Act& other) {
+    // whether the two actions lead to different states
+    const auto differs = [&](double position_share, double strength, const Act& other) {
       ExoEnvironmentConfig c = Config();
-      c.exo_position_share = share;
+      c.position_share = position_share;
+      c.sim.wearer.strength = strength;
       ExoEnvironment a(c, test::WalkingGait()), b(c, test::WalkingGait());
       Obs oa, ob;
       a.Reset(9, oa.data());
       b.Reset(9, ob.data());
-      if (a.ExoPositionEpisode() != (share == 1.0)) qFatal("share %g drew the wrong episode kind", share);
+      const ExoDriver expected = position_share == 1.0 ? ExoDriver::kPosition : ExoDriver::kBdmg;
+      if (a.Driver() != expected) qFatal("share %g drew the wrong episode kind", position_share);
       for (int i = 0; i < 5; ++i) {
         a.Step(zero.data(), oa.data());
         b.Step(other.data(), ob.data());
       }
       return !Same(oa, ob);
     };
-    QVERIFY(!differs(1.0, exo));
-    QVERIFY(differs(1.0, wearer));
-    QVERIFY(differs(0.0, exo));
-    // the share: about half of 200 seeded episodes, the same episodes on every draw
+    QVERIFY(!differs(1.0, 0.0, exo));  // a passive wearer: the drives alone set the exo joints
+    QVERIFY(differs(1.0, 1.0, exo));   // the wearer's own torque pulls toward its aim
+    QVERIFY(differs(1.0, 0.0, wearer));
+    QVERIFY(differs(0.0, 0.0, exo));
+    // the shares: about 30 % and 30 % of 300 seeded episodes, the same episodes on every draw
     ExoEnvironmentConfig c = Config();
-    c.exo_position_share = 0.5;
+    c.position_share = 0.3;
+    c.admittance_share = 0.3;
     ExoEnvironment env(c, test::WalkingGait());
     Obs o;
-    int position = 0;
-    for (uint64_t seed = 1; seed <= 200; ++seed) {
+    int position = 0, admittance = 0;
+    for (uint64_t seed = 1; seed <= 300; ++seed) {
       env.Reset(seed, o.data());
-      position += env.ExoPositionEpisode() ? 1 : 0;
+      position += env.Driver() == ExoDriver::kPosition ? 1 : 0;
+      admittance += env.Driver() == ExoDriver::kAdmittance ? 1 : 0;
     }
-    QVERIFY2(position > 80 && position < 120, qPrintable(QString::number(position)));
+    QVERIFY2(position > 65 && position < 115 && admittance > 65 && admittance < 115,
+             qPrintable(QString("%1 %2").arg(position).arg(admittance)));
     env.Reset(7, o.data());
-    const bool again = env.ExoPositionEpisode();
+    const ExoDriver again = env.Driver();
     env.Reset(8, o.data());
     env.Reset(7, o.data());
-    QCOMPARE(env.ExoPositionEpisode(), again);
+    QCOMPARE(env.Driver(), again);
   }
 
   void nonFiniteActionsCountAsZero() {

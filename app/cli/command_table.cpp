@@ -115,7 +115,7 @@ std::vector<CommandSpec> MakeTable() {
   t.push_back(Lab("train", "",
                   {Req("stage", "N"), Opt("resume", "CHECKPOINT"), Opt("steps", "M"),
                    Opt("out", "DIR"), Opt("init", "MODEL"), Opt("seed", "S"),
-                   Opt("batch", "STEPS"), Opt("workers", "W"), Opt("update-threads", "T"),
+                   Opt("batch", "STEPS"), Opt("workers", "W"), Opt("update-threads", "T"), Opt("fvp-fraction", "F"),
                    Opt("assist-adaptive", "START"), Opt("heading-limit", "RAD"),
                    Opt("min-speed", "MPS"), Opt("interaction-max", "N"),
                    Opt("yield-shaping", "N"), Opt("speed-limit", "RAD_S"),

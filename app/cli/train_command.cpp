@@ -1,5 +1,5 @@
 // train --stage N [--resume CHECKPOINT] [--steps M] [--out DIR] [--init FILE] [--seed S]
-//   [--batch STEPS] [--workers W] [--update-threads T] [--assist-adaptive START]
+//   [--batch STEPS] [--workers W] [--update-threads T] [--fvp-fraction F] [--assist-adaptive START]
 //   [--heading-limit RAD] [--min-speed MPS] [--interaction-max N] [--yield-shaping N]
 //   [--speed-limit RAD_S] [--strength PCT] [--position-share P] [--admittance-share P]
 //   [--learned-gait FILE] [--profile]
@@ -75,7 +75,7 @@ double LastAssist(const std::string& csv_path, double fallback) {
 
 // the options saved with a run (checkpoint settings); --resume, --init and --profile are not
 const std::vector<std::string> kRunOptions = {
-    "stage", "steps", "out", "seed", "batch", "workers", "update-threads", "assist-adaptive",
+    "stage", "steps", "out", "seed", "batch", "workers", "update-threads", "fvp-fraction", "assist-adaptive",
     "heading-limit", "min-speed", "interaction-max", "yield-shaping", "speed-limit", "strength",
     "position-share", "admittance-share", "learned-gait"};
 
@@ -180,6 +180,7 @@ int Train(const std::vector<std::string>& given) {
     config.batch_steps = static_cast<int>(args.Integer("batch", 6000, 100, 1000000));
     config.workers = static_cast<int>(args.Integer("workers", 2, 1, 64));
     config.update_threads = static_cast<int>(args.Integer("update-threads", 2, 1, 64));
+    config.fvp_fraction = args.Number("fvp-fraction", config.fvp_fraction, 0.01, 1.0);
     config.max_episode_steps = static_cast<int>(std::lround(env_config.episode_seconds / env_config.sim.control_dt));
     config.observation_spec_version = kObservationSpecVersion;
     trainer = std::make_unique<TrpoTrainer>(config, factory);

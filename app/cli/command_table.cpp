@@ -150,7 +150,8 @@ std::vector<CommandSpec> MakeTable() {
                   {Req("db", "FILE"), Opt("out", "DIR"), Opt("which", "balance|compliance|both"),
                    Opt("epochs", "N"), Opt("batch", "N"), Opt("lr", "R"), Opt("final-lr", "R"),
                    Opt("seed", "N"), Opt("split-seed", "N"), Opt("test-fraction", "F")}));
-  t.push_back(Lab("recognizer", "evaluate", {Req("db", "FILE"), Opt("models", "DIR"), json}));
+  t.push_back(Lab("recognizer", "evaluate",
+                  {Req("db", "FILE"), Opt("models", "DIR"), Opt("samples", "held-out|all"), json}));
   t.push_back(Lab("corrector", "train",
                   {Req("db", "FILE"), Opt("recognizer", "DIR"), Opt("out", "DIR"),
                    Opt("pso-samples", "N"), Opt("epochs", "N"), Opt("batch", "N"),

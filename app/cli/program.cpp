@@ -19,10 +19,8 @@ namespace {
 // until exobalance-lab exists, exobalance-cli also runs the lab's commands
 constexpr bool kLabInClinic = true;
 
-using Handler = int (*)(const std::vector<std::string>&);
-
-const std::map<std::string, Handler>& Handlers() {
-  static const std::map<std::string, Handler> handlers = {
+const std::map<std::string, CommandHandler, std::less<>>& Handlers() {
+  static const std::map<std::string, CommandHandler, std::less<>> handlers = {
       {"patient", PatientCommand},   {"protocol", ProtocolCommand},
       {"session", SessionCommand},   {"report", ReportCommand},
       {"export", ExportCommand},     {"import", ImportCommand},
@@ -96,6 +94,11 @@ int Dispatch(Program program, std::vector<std::string> args) {
 }
 
 }  // namespace
+
+CommandHandler FindHandler(std::string_view command) {
+  const auto it = Handlers().find(command);
+  return it == Handlers().end() ? nullptr : it->second;
+}
 
 int RunProgram(Program program, int argc, char** argv) {
   const std::string name(ProgramName(program));

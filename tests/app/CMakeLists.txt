@@ -26,3 +26,10 @@ exo_add_test(session_service_test SOURCES session_service_test.cpp LIBS exo_gui_
 target_compile_definitions(session_service_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>")
 add_dependencies(session_service_test exobalance-cli)
 set_property(TEST session_service_test APPEND PROPERTY ENVIRONMENT "LP_NUM_THREADS=1")
+# the command table is the one source of the options: parsers, help and README agree with it
+exo_add_test(command_table_test SOURCES command_table_test.cpp LIBS exo_cli_commands LABELS app)
+target_compile_definitions(command_table_test PRIVATE EXO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# the clinic's commands of issue 20: default database, dtw, mot, pseudonymised exports, import
+exo_add_test(clinic_cli_test SOURCES clinic_cli_test.cpp LIBS exo::database LABELS app TIMEOUT 300)
+target_compile_definitions(clinic_cli_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>")
+add_dependencies(clinic_cli_test exobalance-cli)

@@ -39,7 +39,7 @@ namespace {
 struct Pooled {
   double samples = 0, falls = 0, distance = 0, speed = 0, cycles = 0, seconds = 0;
   double safety_stops = 0;  // episodes the safety supervisor ended (a fault, not a fall)
-  std::array<double, 5> support{};
+  std::array<double, 5> support{}, cart_table_support{};  // Table 11 (CoP); cart-table ZMP
   std::array<double, 4> tracking{};
   int falls_with_b0 = 0;
   double b0_samples_upright = 0, samples_upright = 0;
@@ -161,6 +161,7 @@ int Evaluate(const std::vector<std::string>& argv) {
         for (const Sample& s : r.samples) p.b0_samples_upright += s.balanced() ? 0 : 1;
         p.samples_upright += n;
       }
+      for (int k = 0; k < 5; ++k) p.cart_table_support[k] += m.cart_table_support_pct[k] * n;
       per_episode.push_back({{"start_phase", o.session.start_phase}, {"fell", r.fell},
                              {"outcome", SessionOutcomeName(r.outcome)},
                              {"seconds", r.seconds_simulated}, {"distance_m", m.distance_m},
@@ -184,11 +185,12 @@ int Evaluate(const std::vector<std::string>& argv) {
   j["mean_speed_mps"] = p.speed / episodes;
   j["gait_cycles_mean"] = p.cycles / episodes;
   j["mean_seconds_upright"] = p.seconds / episodes;
-  std::array<double, 5> support;
+  std::array<double, 5> support, cart_table_support;
   std::array<double, 4> tracking;
   for (int k = 0; k < 5; ++k) support[k] = p.samples > 0 ? p.support[k] / p.samples : 0;
   for (int k = 0; k < 4; ++k) tracking[k] = p.samples > 0 ? p.tracking[k] / p.samples : 0;
-  j["zmp_support_pct"] = SupportJson(support);
+  j["zmp_support_pct"] = SupportJson(support);  // Table 11: the CoP of the sole pressure
+  j["cart_table_zmp_support_pct"] = SupportJson(cart_table_support);
   j["tracking_error_rad"] = PerJointJson(tracking);
   j["b_information"] = {
       {"falls", static_cast<int>(p.falls)},
@@ -202,6 +204,9 @@ int Evaluate(const std::vector<std::string>& argv) {
       // of the episodes that fell, before their last second; null when there was no such sample
       {"b0_share_before_last_second_pct",
        p.samples_before_fall > 0 ? nlohmann::json(100.0 * p.b0_samples_before_fall / p.samples_before_fall)
+  for (int k = 0; k < 5; ++k) {
+    cart_table_support[k] = p.samples > 0 ? p.cart_table_support[k] / p.samples : 0;
+  }
                                  : nlohmann::json()},
       {"samples_before_last_second", static_cast<int64_t>(p.samples_before_fall)}};
   j["per_episode"] = per_episode;

@@ -25,7 +25,8 @@ nlohmann::json SessionJson(const app::SimulatedSessionResult& r, const std::stri
   j["fell"] = r.fell;
   j["gait_cycles"] = m.gait_cycles;
   j["touchdowns"] = r.touchdowns;
-  j["zmp_support_pct"] = SupportJson(m.support_pct);
+  j["zmp_support_pct"] = SupportJson(m.support_pct);  // Table 11: the CoP of the sole pressure
+  j["cart_table_zmp_support_pct"] = SupportJson(m.cart_table_support_pct);
   j["tracking_error_rad"] = PerJointJson(m.tracking_error_rad);
   j["dtw"] = {{"distance", PerJointJson(m.dtw.distance)},
               {"window_samples", m.dtw.window ? nlohmann::json(*m.dtw.window) : nlohmann::json()},
@@ -38,6 +39,7 @@ nlohmann::json SessionJson(const app::SimulatedSessionResult& r, const std::stri
   }
   j["imbalance_s"] = m.imbalance_s;
   j["peak_interaction_force_n"] = m.peak_force_n;
+  j["peak_wearer_force_n"] = m.peak_wearer_force_n;  // the cuffs' share of the wearer's own torque
   j["realtime_factor"] = r.wall_seconds > 0 ? r.seconds_simulated / r.wall_seconds : 0.0;
   if (!r.frames.empty()) j["frames"] = r.frames;
   return j;

@@ -7,7 +7,9 @@
 
 namespace exo::cli {
 
-/// {"20": .., "40": .., ...} support-domain shares, %.
+/// {"20": .., "40": .., ...} support-domain shares, %: under "zmp_support_pct" Table 11's (the
+/// CoP of the sole pressure, core/geometry/sole_support.h), under "cart_table_zmp_support_pct"
+/// the cart-table ZMP's.
 nlohmann::json SupportJson(const std::array<double, 5>& pct);
 /// {"right_hip": .., "left_hip": .., "right_knee": .., "left_knee": ..}.
 nlohmann::json PerJointJson(const std::array<double, 4>& values);

@@ -257,6 +257,15 @@ int Run(const std::vector<std::string>& argv) {
     j["dropped_samples"] = stats.dropped_samples;
     j["dropped_events"] = stats.dropped_events;
     j["metrics"] = MetricsJson(metrics);
+    // Table 11 on foot pressure (the CoP), and the cart-table ZMP's shares, as simulate has them
+    nlohmann::json support, cart_table_support;
+    for (int k : kSupportLevels) {
+      support[std::to_string(k)] = MetricOr(metrics, "support_pct_" + std::to_string(k), 0);
+      cart_table_support[std::to_string(k)] =
+          MetricOr(metrics, "cart_table_support_pct_" + std::to_string(k), 0);
+    }
+    j["zmp_support_pct"] = support;
+    j["cart_table_zmp_support_pct"] = cart_table_support;
     std::cout << j.dump() << "\n";
   } else {
     std::cout << "session " << id << ": " << SessionStatusName(record.status) << " ("
@@ -267,9 +276,13 @@ int Run(const std::vector<std::string>& argv) {
       std::cout << " (" << stats.dropped_samples << " samples, " << stats.dropped_events
                 << " events dropped)";
     }
-    std::cout << "\n  ZMP in support domain 20/40/60/80/100 %:";
+    std::cout << "\n  CoP (foot pressure) in support domain 20/40/60/80/100 %:";
     for (int k : kSupportLevels) {
       std::cout << " " << MetricOr(metrics, "support_pct_" + std::to_string(k), 0);
+    }
+    std::cout << "\n  cart-table ZMP in support polygon 20/40/60/80/100 %:";
+    for (int k : kSupportLevels) {
+      std::cout << " " << MetricOr(metrics, "cart_table_support_pct_" + std::to_string(k), 0);
     }
     std::cout << "\n  tracking error (rad):";
     for (auto key : kExoJointKeys) {

@@ -115,7 +115,8 @@ class CliTest : public QObject {
     QVERIFY2(error.error == QJsonParseError::NoError && doc.isObject(), qPrintable(error.errorString() + "\n" + r.out));
     const QJsonObject j = doc.object();
     for (const char* key : {"seconds_simulated", "distance_m", "fell", "gait_cycles", "zmp_support_pct",
-                            "tracking_error_rad", "peak_interaction_force_n", "realtime_factor"}) {
+                            "cart_table_zmp_support_pct", "tracking_error_rad",
+                            "peak_interaction_force_n", "realtime_factor"}) {
       QVERIFY2(j.contains(key), key);
     }
     const double seconds = j["seconds_simulated"].toDouble();
@@ -128,15 +129,23 @@ class CliTest : public QObject {
             j["gait_cycles"].toDouble() == std::floor(j["gait_cycles"].toDouble()));
     QVERIFY(IsNumber(j["peak_interaction_force_n"]) && j["peak_interaction_force_n"].toDouble() == 0);  // no protocol
     QVERIFY(IsNumber(j["realtime_factor"]) && j["realtime_factor"].toDouble() > 0);
-    // Table 11's support domains: nested, so the shares never decrease with k
-    const QJsonObject pct = j["zmp_support_pct"].toObject();
-    QCOMPARE(pct.size(), 5);
-    double previous = 0;
-    for (const char* k : {"20", "40", "60", "80", "100"}) {
-      QVERIFY2(IsNumber(pct[k]), k);
-      const double v = pct[k].toDouble();
-      QVERIFY2(v >= previous - 1e-9 && v <= 100, qPrintable(QString("%1: %2").arg(k).arg(v)));
-      previous = v;
+    // Table 11's support domains (foot pressure) and the cart-table ZMP's: nested, so the
+    // shares never decrease with k
+    for (const char* key : {"zmp_support_pct", "cart_table_zmp_support_pct"}) {
+      const QJsonObject pct = j[key].toObject();
+      QCOMPARE(pct.size(), 5);
+      double previous = 0;
+      for (const char* k : {"20", "40", "60", "80", "100"}) {
+        QVERIFY2(IsNumber(pct[k]), qPrintable(QString("%1 %2").arg(key, k)));
+        const double v = pct[k].toDouble();
+        QVERIFY2(v >= previous - 1e-9 && v <= 100, qPrintable(QString("%1 %2: %3").arg(key, k).arg(v)));
+        previous = v;
+      }
+    }
+    // Table 11 is the CoP of the sole pressure: in the first second of walking it stays in the
+    // loaded soles (the cart-table ZMP of this walk lies in its polygon in a few % of samples)
+    if (!j["fell"].toBool()) {
+      QVERIFY2(j["zmp_support_pct"].toObject()["100"].toDouble() >= 80, qPrintable(r.out));
     }
     const QJsonObject err = j["tracking_error_rad"].toObject();
     QCOMPARE(err.size(), 4);
@@ -233,6 +242,7 @@ class CliTest : public QObject {
     if (before > 0) QVERIFY(b["b0_share_before_last_second_pct"].toDouble() >= 0 && b["b0_share_before_last_second_pct"].toDouble() <= 100);
     QCOMPARE(j["tracking_error_rad"].toObject().size(), 4);
     QCOMPARE(j["zmp_support_pct"].toObject().size(), 5);
+    QCOMPARE(j["cart_table_zmp_support_pct"].toObject().size(), 5);
     const QJsonObject c = j["compliance"].toObject();
     QCOMPARE(c["initial_force_n"].toDouble(), 40.0);
     QCOMPARE(c["leg"].toString(), QStringLiteral("right_thigh"));

@@ -115,6 +115,12 @@ class SessionCliTest : public QObject {
     const QJsonObject metrics = j.value("metrics").toObject();
     QVERIFY(metrics.contains("support_pct_100"));
     QCOMPARE(metrics.value("support_pct_100").toObject().value("unit").toString(), QString("%"));
+    QVERIFY(metrics.contains("cart_table_support_pct_100"));
+    // Table 11 (foot pressure) and the cart-table ZMP's shares, also at the top level
+    QCOMPARE(j.value("zmp_support_pct").toObject().value("100").toDouble(),
+             metrics.value("support_pct_100").toObject().value("value").toDouble());
+    QCOMPARE(j.value("cart_table_zmp_support_pct").toObject().value("100").toDouble(),
+             metrics.value("cart_table_support_pct_100").toObject().value("value").toDouble());
 
     exo::Database db(db_.toStdString());
     const exo::SessionRecord s = exo::SessionRepository(db).Get(id);

@@ -188,6 +188,9 @@ int Evaluate(const std::vector<std::string>& argv) {
   std::array<double, 5> support, cart_table_support;
   std::array<double, 4> tracking;
   for (int k = 0; k < 5; ++k) support[k] = p.samples > 0 ? p.support[k] / p.samples : 0;
+  for (int k = 0; k < 5; ++k) {
+    cart_table_support[k] = p.samples > 0 ? p.cart_table_support[k] / p.samples : 0;
+  }
   for (int k = 0; k < 4; ++k) tracking[k] = p.samples > 0 ? p.tracking[k] / p.samples : 0;
   j["zmp_support_pct"] = SupportJson(support);  // Table 11: the CoP of the sole pressure
   j["cart_table_zmp_support_pct"] = SupportJson(cart_table_support);
@@ -204,9 +207,6 @@ int Evaluate(const std::vector<std::string>& argv) {
       // of the episodes that fell, before their last second; null when there was no such sample
       {"b0_share_before_last_second_pct",
        p.samples_before_fall > 0 ? nlohmann::json(100.0 * p.b0_samples_before_fall / p.samples_before_fall)
-  for (int k = 0; k < 5; ++k) {
-    cart_table_support[k] = p.samples > 0 ? p.cart_table_support[k] / p.samples : 0;
-  }
                                  : nlohmann::json()},
       {"samples_before_last_second", static_cast<int64_t>(p.samples_before_fall)}};
   j["per_episode"] = per_episode;

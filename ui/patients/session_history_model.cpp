@@ -155,7 +155,7 @@ QVariant SessionHistoryModel::headerData(int section, Qt::Orientation orientatio
     case kProtocol: return tr("Protocol");
     case kResult: return tr("Result");
     case kDuration: return tr("Duration (s)");
-    case kSupport: return tr("ZMP in support (%)");
+    case kSupport: return tr("CoP (foot pressure) in support (%)");
     case kTracking: return tr("Mean tracking error (%1)").arg(angleSuffix(unit_));
     case kPeakForce: return tr("Peak force (N)");
     default: return {};

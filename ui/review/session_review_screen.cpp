@@ -304,7 +304,7 @@ void SessionReviewScreen::showLoaded(const Loaded& d) {
   }
   ChartCurve force{tr("|F|"), QColor(0x6a, 0x1b, 0x9a), {}, Qt::SolidLine};
   ChartCurve threshold{tr("safety threshold"), QColor(0xc6, 0x28, 0x28), {}, Qt::DashLine};
-  ChartCurve margin{tr("ZMP margin"), QColor(0x15, 0x65, 0xc0), {}, Qt::SolidLine};
+  ChartCurve margin{tr("cart-table ZMP margin"), QColor(0x15, 0x65, 0xc0), {}, Qt::SolidLine};
   ChartCurve zero{tr("support edge"), QColor(0x90, 0x90, 0x90), {}, Qt::DashLine};
   for (const Sample& s : d.samples) {
     force.points.emplace_back(s.time_s, s.force_n);
@@ -316,7 +316,7 @@ void SessionReviewScreen::showLoaded(const Loaded& d) {
     zero.points = {QPointF(t0, 0), QPointF(t1, 0)};
   }
   plotGrid_->addWidget(makeSeriesChart(tr("Interaction force"), tr("N"), {force, threshold}, marks), 2, 0);
-  plotGrid_->addWidget(makeSeriesChart(tr("ZMP margin to the support polygon (+ inside)"), tr("cm"),
+  plotGrid_->addWidget(makeSeriesChart(tr("Cart-table ZMP margin to the contact polygon (+ inside)"), tr("cm"),
                                        {margin, zero}, marks),
                        2, 1);
 

@@ -99,8 +99,14 @@ ComparisonTable tableFromReport(const report::TrialComparison& c, AngleUnit unit
     t.rows.push_back(r);
   };
   for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
-    row(tr("Support domain (Table 11)"), tr("ZMP in the %1 % support domain").arg(kSupportLevels[k]), tr("%"),
+    row(tr("Support domain (Table 11)"),
+        tr("ZMP from foot pressure (CoP) in the %1 % support domain").arg(kSupportLevels[k]), tr("%"),
         [k](const report::ControllerSummary& s) { return s.support_pct[k]; }, 1, 1);
+  }
+  for (std::size_t k = 0; k < kSupportLevels.size(); ++k) {
+    row(tr("Cart-table ZMP (not Table 11)"),
+        tr("cart-table ZMP in the %1 % support polygon").arg(kSupportLevels[k]), tr("%"),
+        [k](const report::ControllerSummary& s) { return s.cart_table_support_pct[k]; }, 1, 1);
   }
   const QString joints[] = {tr("right hip"), tr("left hip"), tr("right knee"), tr("left knee")};
   for (std::size_t j = 0; j < kExoJointCount; ++j) {

@@ -41,13 +41,29 @@ run_session() {  # controller, extra options...
     --controller "$c" --cycles 10 --seed "$seed" --notes "scripts/run.sh demo" --json "$@" \
     >"$out/session-$c.json" 2>"$out/session-$c.log"
 }
-run_session optimal --frames "$out/frames-optimal"
-run_session position
-ids=$(for c in optimal position; do
+ran=()
+for c in optimal position; do
+  extra=()
+  [ "$c" = optimal ] && extra=(--frames "$out/frames-optimal")
+  if run_session "$c" "${extra[@]}"; then
+    ran+=("$c")
+  else
+    rm -f "$out/session-$c.json"  # the log says why it did not run
+  fi
+done
+if [ ${#ran[@]} -eq 0 ]; then
+  echo "No session ran:" >&2
+  cat "$out"/session-*.log >&2
+  exit 1
+fi
+ids=$(for c in "${ran[@]}"; do
   python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["session_id"])' "$out/session-$c.json"
 done | paste -sd, -)
-"$cli" report --db "$db" --sessions "$ids" --title "ExoBalance demo: Test 2, optimal vs position" \
-  --pdf "$out/trial-report.pdf" --csv "$out/trial-report.csv" >"$out/report.txt"
+if ! "$cli" report --db "$db" --sessions "$ids" --title "ExoBalance demo: Test 2, ${ran[*]}" \
+  --pdf "$out/trial-report.pdf" --csv "$out/trial-report.csv" >"$out/report.txt" 2>&1; then
+  cat "$out/report.txt" >&2
+  exit 1
+fi
 
 python3 - "$out" <<'EOF'
 import json, os, sys
@@ -57,7 +73,12 @@ print(f"{'controller':<11}{'outcome':<22}{'distance':>10}{'Table 11 100%':>15}{'
       f"{'DTW hips R/L':>16}{'DTW knees R/L':>16}")
 fell = []
 for c in ("optimal", "position"):
-    j = json.load(open(os.path.join(out, f"session-{c}.json")))
+    path = os.path.join(out, f"session-{c}.json")
+    if not os.path.exists(path):
+        log = open(os.path.join(out, f"session-{c}.log")).read().strip().splitlines()
+        print(f"{c:<11}did not run: {log[-1] if log else 'no message'}")
+        continue
+    j = json.load(open(path))
     m = {k: v["value"] for k, v in j["metrics"].items()}
     outcome = j["status"] if j["status"] != "fell" else f"FELL after {j['seconds']:.1f} s"
     if j["status"] == "fell":
@@ -69,7 +90,7 @@ print("(DTW: rad summed along the warping path, whole session; Table 11: share o
       " CoP inside the support domain)")
 print()
 if not fell:
-    print("Neither controller fell.")
+    print("No controller that ran fell in this run.")
 for c, t in fell:
     if c == "position":
         print(f"position control fell after {t:.1f} s: the simulated wearer (the BDMG model of the"
@@ -79,14 +100,16 @@ for c, t in fell:
     else:
         print(f"{c} fell after {t:.1f} s under the perturbations of Test 2 (see its session events:"
               " exobalance-cli session show).")
+print("Both controllers drive the same simulated wearer (the BDMG model of the wearer's own"
+      " joints); the fair-comparison wearer of issue 25 is not shipped yet.")
 EOF
-frames=$(ls "$out/frames-optimal" 2>/dev/null | wc -l)
+frames=$( (ls "$out/frames-optimal" 2>/dev/null || true) | wc -l)
 echo
 echo "database:      $db  (sessions $ids)"
 echo "trial report:  $out/trial-report.pdf"
 echo "               $out/trial-report.csv"
 echo "frames:        $out/frames-optimal/ ($frames PNG files of the optimal session)"
-echo "session JSON:  $out/session-optimal.json, $out/session-position.json"
+echo "sessions:      $out/session-*.json (as 'session run --json' prints them), *.log"
 if have_display; then
   echo "Starting the GUI: patient DEMO-001 has these sessions in its history."
   exec "$gui" --db "$db"

@@ -327,6 +327,10 @@ class SessionCliTest : public QObject {
                               << "--span";
     QTest::newRow("bad session list") << QStringList{"report", "--db", db, "--sessions", "1,x", "--csv", out}
                                       << "--sessions";
+    QTest::newRow("frames in realtime") << QStringList{"session", "run", "--db", db, "--controller",
+                                                       "position", "--seconds", "1", "--realtime",
+                                                       "--frames", out}
+                                        << "--frames";
     QTest::newRow("progress unknown patient") << QStringList{"report", "progress", "--db", db, "--patient",
                                                              "NOPE", "--pdf", out}
                                               << "NOPE";

@@ -1,10 +1,12 @@
 // Patients screen: creating and editing a patient with the keyboard and the mouse stores it;
-// invalid input shows a message next to its field and stores nothing; search filters the list.
+// invalid input shows a message next to its field and stores nothing; search filters the list;
+// the progress tab plots the patient's sessions over time.
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QTabWidget>
 #include <QTableView>
 #include <QtTest>
 
@@ -13,6 +15,7 @@
 #include "tests/ui/ui_fixture.h"
 #include "tests/ui/widget_input.h"
 #include "ui/patients/patients_screen.h"
+#include "ui/patients/progress_view.h"
 
 using namespace exo;
 using test::child;
@@ -165,6 +168,41 @@ class PatientsScreenTest : public QObject {
     QTest::keyClicks(child<QLineEdit>(screen, "patientSearch"), QStringLiteral("SPINAL"));
     QCOMPARE(list->model()->rowCount(), 1);
     QCOMPARE(list->model()->index(0, 0).data().toString(), QStringLiteral("B-2"));
+  }
+
+  // issue 20 §3: the patient's sessions over time, one point per session, by controller
+  void progressTabShowsTheSessionsOverTime() {
+    test::UiFixture f(/*seed=*/true);
+    const Patient demo = *PatientRepository(*f.db).FindByCode("DEMO-001");
+    for (const char* controller : {"position", "admittance"}) {
+      ui::SessionRequest request;
+      request.plan.patient_id = demo.id;
+      request.plan.params.controller = controller;
+      request.plan.params.duration_s = 1;
+      request.plan.params.walking_speed_mps = 1;
+      request.realtime = false;
+      const ui::SessionResult r = f.launcher->start(request)->finish();
+      QVERIFY2(r.error.empty() && r.metrics_stored, r.error.c_str());
+    }
+    ui::PatientsScreen screen(*f.context);
+    screen.resize(1000, 800);
+    screen.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&screen));
+    screen.selectPatient(demo.id);
+    auto* tabs = child<QTabWidget>(screen, "patientHistoryTabs");
+    QCOMPARE(tabs->tabText(1), QStringLiteral("Progress"));
+    tabs->setCurrentIndex(1);
+    auto* progress = child<ui::ProgressView>(screen, "patientProgress");
+    QCOMPARE(progress->progress().points.size(), std::size_t{2});
+    QCOMPARE(progress->progress().controllers,
+             (std::vector<std::string>{"position", "admittance"}));
+    // the plots are drawn: the position controller's colour is on the screen
+    const QImage shot = progress->grab().toImage();
+    int blue = 0;
+    for (int y = 0; y < shot.height(); ++y) {
+      for (int x = 0; x < shot.width(); ++x) blue += shot.pixelColor(x, y) == QColor(31, 119, 180);
+    }
+    QVERIFY2(blue > 20, qPrintable(QString::number(blue)));
   }
 };
 

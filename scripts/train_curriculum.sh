@@ -1,32 +1,43 @@
 #!/usr/bin/env bash
-# Trains the BDMG through the four curriculum stages (paper §2.4, Table 10), each stage from the
-# previous stage's final state, resuming wherever an earlier run stopped. Safe to interrupt
-# (Ctrl-C saves a checkpoint) and to run again.
-# Usage: scripts/train_curriculum.sh [RUN_DIR]      (default runs/curriculum)
-# Env: STEPS_1..STEPS_4 override the per-stage budgets (default: the paper's, Table 10).
+# Trains the BDMG's chain as models/bdmg/curriculum.json describes it: each stage from the policy
+# the one before shipped, with the options listed there, resuming wherever an earlier run stopped
+# (a checkpoint carries its options, so a resume needs none). Safe to interrupt (Ctrl-C saves a
+# checkpoint) and to run again.
+# Usage: scripts/train_curriculum.sh [RUN_DIR] [CURRICULUM]
+#        (defaults runs/curriculum, models/bdmg/curriculum.json)
+# A stage starts from its "init" in the repository; to chain freshly trained stages instead, set
+# CHAIN=1 (stage k then starts from RUN_DIR/<stage k-1>/final.policy).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 run=${1:-runs/curriculum}
-cli=build/bin/exobalance-cli
-[ -x "$cli" ] || scripts/setup.sh
+curriculum=${2:-models/bdmg/curriculum.json}
+lab=build/bin/exobalance-lab
+[ -x "$lab" ] || lab=build/bin/exobalance-cli
+[ -x "$lab" ] || { scripts/setup.sh; lab=build/bin/exobalance-lab; }
 mkdir -p "$run"
-for stage in 1 2 3 4; do
-  dir="$run/stage$stage"
-  budget_var="STEPS_$stage"
-  budget=${!budget_var:-}
-  steps_arg=()
-  [ -n "$budget" ] && steps_arg=(--steps "$budget")
+previous=""
+while IFS=$'\t' read -r name init options; do
+  dir="$run/$name"
+  [ "${CHAIN:-0}" = 1 ] && [ -n "$previous" ] && init="$run/$previous/final.policy"
+  previous=$name
   if [ -f "$dir/final.policy" ]; then
-    echo "stage $stage: done ($dir/final.policy)"
+    echo "$name: done ($dir/final.policy)"
     continue
   elif [ -f "$dir/checkpoint_latest.ckpt" ]; then
-    "$cli" train --stage "$stage" --resume "$dir/checkpoint_latest.ckpt" --out "$dir" "${steps_arg[@]}"
-  elif [ "$stage" -eq 1 ]; then
-    "$cli" train --stage 1 --out "$dir" --seed 1 "${steps_arg[@]}"
+    "$lab" train --resume "$dir/checkpoint_latest.ckpt"
   else
-    "$cli" train --stage "$stage" --init "$run/stage$((stage - 1))/checkpoint_latest.ckpt" \
-      --out "$dir" --seed "$stage" "${steps_arg[@]}"
+    # shellcheck disable=SC2086  # options are "--name value" words from the curriculum file
+    "$lab" train --init "$init" --out "$dir" $options
   fi
   # an interrupted stage has no final.policy: stop here, the next run resumes it
   [ -f "$dir/final.policy" ] || exit 130
-done
+done < <(python3 - "$curriculum" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1]))
+if c.get("format") != 1:
+    sys.exit(f"{sys.argv[1]}: format {c.get('format')}, supported 1")
+for s in c["stages"]:
+    opts = " ".join(f"--{k} {v}" for k, v in s["options"].items())
+    print(f"{s['name']}\t{s['init']}\t{opts}")
+PY
+)

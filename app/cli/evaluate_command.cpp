@@ -93,6 +93,18 @@ ComplianceTrial RunComplianceTrial(app::SimulatedSessionOptions c, std::shared_p
   return t;
 }
 
+// The paper's Experiment 2: under the optimal controller the force "remained within 205 N" (§6), N:
+// the figure each controller's episodes are counted against.
+constexpr double kExperiment2PeakN = 205;
+
+// {"median", "p90", "max"} of per-episode values (nearest rank)
+nlohmann::json Quantiles(std::vector<double> v) {
+  if (v.empty()) return nullptr;
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)]; };
+  return {{"median", at(0.5)}, {"p90", at(0.9)}, {"max", v.back()}};
+}
+
 nlohmann::json TimeJson(double t) { return t >= 0 ? nlohmann::json(t) : nlohmann::json(); }
 
 }  // namespace
@@ -132,7 +144,7 @@ int Evaluate(const std::vector<std::string>& argv) {
   std::uniform_real_distribution<double> phase(0, 1);
   Pooled p;
   nlohmann::json per_episode = nlohmann::json::array();
-  std::vector<double> peaks;
+  std::vector<double> peaks, wearer_peaks;  // per episode: strap force, wearer's cuff force
   try {
     for (int e = 0; e < episodes; ++e) {
       o.session.start_phase = std::min(phase(rng), 0.999999);
@@ -165,8 +177,10 @@ int Evaluate(const std::vector<std::string>& argv) {
       per_episode.push_back({{"start_phase", o.session.start_phase}, {"fell", r.fell},
                              {"outcome", SessionOutcomeName(r.outcome)},
                              {"seconds", r.seconds_simulated}, {"distance_m", m.distance_m},
-                             {"peak_force_n", m.peak_force_n}});
+                             {"peak_force_n", m.peak_force_n},
+                             {"peak_wearer_force_n", m.peak_wearer_force_n}});
       peaks.push_back(m.peak_force_n);
+      wearer_peaks.push_back(m.peak_wearer_force_n);
     }
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
@@ -210,14 +224,17 @@ int Evaluate(const std::vector<std::string>& argv) {
                                  : nlohmann::json()},
       {"samples_before_last_second", static_cast<int64_t>(p.samples_before_fall)}};
   j["per_episode"] = per_episode;
+  // the cuffs' share of the wearer's own torque, per episode's peak: the conflict between the
+  // wearer and a controller that does not follow it (§6.2, Test 1)
+  j["peak_wearer_force_n"] = Quantiles(wearer_peaks);
   if (o.protocol) {
-    std::sort(peaks.begin(), peaks.end());
-    const auto at = [&](double q) { return peaks[static_cast<std::size_t>(q * (peaks.size() - 1) + 0.5)]; };
     j["protocol"] = {{"name", o.protocol->name},
                      {"file", *protocol_file},
-                     {"peak_force_n", {{"median", at(0.5)}, {"p90", at(0.9)}, {"max", peaks.back()}}},
+                     {"peak_force_n", Quantiles(peaks)},
                      {"episodes_above_safety_threshold",
-                      std::count_if(peaks.begin(), peaks.end(), [](double f) { return f > kForceSafetyThresholdN; })}};
+                      std::count_if(peaks.begin(), peaks.end(), [](double f) { return f > kForceSafetyThresholdN; })},
+                     {"episodes_above_205_n",
+                      std::count_if(peaks.begin(), peaks.end(), [](double f) { return f > kExperiment2PeakN; })}};
   }
 
   // §5.3 compliance check: 40 N at 2 s (--compliance-at) on the right thigh, from phase 0; an

@@ -51,7 +51,9 @@
 // the tolerance of the segment loaded now (PredictedOverload); accuracy, precision and recall
 // of the abnormal class compare those flags with the labels.
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -81,6 +83,20 @@ inline constexpr double kFMaxHipN = 300;
 inline constexpr double kFMaxKneeN = 65;
 inline constexpr double kFMinN = 10;
 inline constexpr double kForceSafetyThresholdN = 180;
+
+/// What the cuffs feel of the wearer's own hip and knee torque (WearerMuscles,
+/// core/sim/exo_simulation.h), N: the torque of each shared joint over its strap's lever (thigh
+/// strap for the hip, shank strap for the knee), the largest of the four. `torque_nm` in
+/// ExoJoint order. No allocation.
+inline double WearerCuffForceN(const std::array<double, kExoJointCount>& torque_nm) noexcept {
+  double f = 0;
+  for (std::size_t e = 0; e < kExoJointCount; ++e) {
+    const bool hip = e == static_cast<std::size_t>(ExoJoint::kRightHip) ||
+                     e == static_cast<std::size_t>(ExoJoint::kLeftHip);
+    f = std::max(f, std::abs(torque_nm[e]) / (hip ? kThighCentreRadiusM : kShankCentreRadiusM));
+  }
+  return f;
+}
 
 /// M_B, M_S, X, Y of one tick (see the file comment). Plain fixed-size value type.
 struct RecognizerInput {

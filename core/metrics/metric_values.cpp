@@ -60,6 +60,7 @@ std::vector<MetricValue> ToMetricValues(const SessionMetrics& m) {
   add("safety_hold_events", m.safety_hold_events, "count");
   add("safety_hold_ticks", m.safety_hold_ticks, "count");
   add("peak_force", m.peak_force_n, "N");
+  add("peak_wearer_force", m.peak_wearer_force_n, "N");
   add("force_above_threshold_events", m.above_threshold_events, "count");
   add("time_above_force_threshold", m.above_threshold_s, "s");
 

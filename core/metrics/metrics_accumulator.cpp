@@ -98,6 +98,7 @@ MetricsAccumulator::PushStatus MetricsAccumulator::Push(const Sample& s) noexcep
   CountFlag(s.flags, last_flags_, first, kSampleForceAboveThreshold, above_threshold_events_,
             above_threshold_ticks);
   peak_force_ = std::max(peak_force_, s.force_n);
+  peak_wearer_force_ = std::max(peak_wearer_force_, s.wearer_force_n);
   if (const auto closed = force_detector_.Push(s)) {
     if (responses_.size() < responses_.capacity()) {
       responses_.push_back(*closed);  // within the reserved capacity: no allocation
@@ -179,6 +180,7 @@ SessionMetrics MetricsAccumulator::Finish() const {
   m.above_threshold_events = above_threshold_events_;
   m.above_threshold_s = above_threshold_s_;
   m.peak_force_n = peak_force_;
+  m.peak_wearer_force_n = peak_wearer_force_;
   m.force_responses = responses_;
   m.force_responses_dropped = responses_dropped_;
   if (const auto open = force_detector_.OpenEpisode()) {

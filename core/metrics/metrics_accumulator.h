@@ -69,6 +69,7 @@ class MetricsAccumulator {
   int corrected_events_ = 0, corrected_ticks_ = 0;
   int safety_events_ = 0, safety_ticks_ = 0;
   double peak_force_ = 0;
+  double peak_wearer_force_ = 0;
   int above_threshold_events_ = 0;
   double above_threshold_s_ = 0;
   int gait_cycles_ = 0;

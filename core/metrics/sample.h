@@ -57,6 +57,9 @@ struct Sample {
                                   ///< tick: an interaction that starts and ends within one tick
                                   ///< shows only in kSamplePerturbed and the session events
   ForceLeg force_leg = ForceLeg::kNone;
+  /// the cuffs' share of the wearer's own hip and knee torque (WearerCuffForceN), N: with
+  /// force_n, what the cuffs measure; not stored in the samples table (the session's peak is)
+  double wearer_force_n = 0;
   uint32_t flags = 0;             ///< SampleFlags
 
   bool balanced() const { return flags & kSampleBalanced; }     ///< b

@@ -76,6 +76,8 @@ struct SessionMetrics {
   int corrected_events = 0, corrected_ticks = 0;      ///< kSampleCorrected
   int safety_hold_events = 0, safety_hold_ticks = 0;  ///< kSampleSafetyHold
   double peak_force_n = 0;                            ///< max Sample::force_n over the session
+  /// max Sample::wearer_force_n: the cuffs' share of the wearer's own torque, N
+  double peak_wearer_force_n = 0;
   /// kSampleForceAboveThreshold: episodes, and the time they cover, s (a flagged sample stands
   /// for the interval since the previous sample, as for imbalance_s)
   int above_threshold_events = 0;

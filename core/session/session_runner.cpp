@@ -189,6 +189,7 @@ bool SessionRunner::Tick() {
   s.force = {state_.force_local.x(), state_.force_local.y(), state_.force_local.z()};
   s.force_n = state_.force_n;
   s.force_leg = state_.force_leg;
+  s.wearer_force_n = WearerCuffForceN(state_.wearer_torque_nm);
   s.flags = (state_.balanced ? kSampleBalanced : 0u) | (state_.zmp_inside ? kSampleZmpInside : 0u) |
             (state_.perturbed ? kSamplePerturbed : 0u) |
             (state_.fallen ? kSampleFallen : 0u) | (hold && !paused_ ? kSampleSafetyHold : 0u) |

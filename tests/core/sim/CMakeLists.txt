@@ -9,3 +9,4 @@ exo_add_test(environment_test SOURCES environment_test.cpp LIBS exo::sim LABELS 
 # replaces the global operator new and malloc: one test per executable, as everywhere
 exo_add_test(tick_allocation_test SOURCES tick_allocation_test.cpp LIBS exo::sim exo::control LABELS sim)
 exo_add_test(reference_dynamics_test SOURCES reference_dynamics_test.cpp LIBS exo::sim LABELS sim)
+exo_add_test(wearer_muscles_test SOURCES wearer_muscles_test.cpp LIBS exo::sim LABELS sim)

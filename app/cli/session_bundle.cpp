@@ -68,6 +68,8 @@ std::vector<SampleColumn> SampleColumns(bool degrees) {
     }
   }
   number("zmp_support_scale", "1", [](auto& s) -> auto& { return s.zmp_support_scale; });
+  // Table 11's gauge (the CoP of the sole pressure); empty / null when not finite
+  number("cop_support_scale", "1", [](auto& s) -> auto& { return s.cop_support_scale; });
   number("zmp_margin_m", "m", [](auto& s) -> auto& { return s.zmp_margin_m; });
   number("xcom_margin_m", "m", [](auto& s) -> auto& { return s.xcom_margin_m; });
   c.push_back({"support_points", "count",

@@ -40,7 +40,8 @@ bool Same(const exo::Sample& a, const exo::Sample& b) {
   return Same(a.time_s, b.time_s) && Same(a.phase, b.phase) && Same(a.q, b.q) &&
          Same(a.q_ref, b.q_ref) && Same(a.command, b.command) && Same(a.zmp, b.zmp) &&
          Same(a.cop, b.cop) && Same(a.support_centre, b.support_centre) &&
-         Same(a.zmp_support_scale, b.zmp_support_scale) && Same(a.zmp_margin_m, b.zmp_margin_m) &&
+         Same(a.zmp_support_scale, b.zmp_support_scale) &&
+         Same(a.cop_support_scale, b.cop_support_scale) && Same(a.zmp_margin_m, b.zmp_margin_m) &&
          Same(a.xcom_margin_m, b.xcom_margin_m) && a.support_points == b.support_points &&
          Same(a.pelvis_x_m, b.pelvis_x_m) && Same(a.pelvis_z_m, b.pelvis_z_m) &&
          Same(a.force, b.force) && Same(a.force_n, b.force_n) && a.force_leg == b.force_leg &&

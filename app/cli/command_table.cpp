@@ -134,7 +134,7 @@ std::vector<CommandSpec> MakeTable() {
                    Opt("bws", "SHARE"), Opt("strength", "PCT"), Opt("trajectory", "learned|clip"),
                    Switch("yield-on-overload"), json}));
   t.push_back(WithPositionals(
-      Lab("plot-training", "", {Req("out", "PNG"), Opt("title", "TEXT")},
+      Lab("plot-training", "", {Req("out", "PNG"), Opt("title", "TEXT"), Switch("overlay")},
           "reward curves of the curriculum stages, Figure 2"),
       "STAGE_CSV...", 1, kAny));
   t.push_back(Lab("reference-dynamics", "",

@@ -67,7 +67,8 @@ void WriteRewardPlot(const std::vector<RewardCurve>& curves, const std::string& 
     p.drawText(QRect(0, static_cast<int>(py(y)) - 8, left - 5, 16), Qt::AlignRight, QString::number(y, 'g', 4));
     p.drawText(QRect(static_cast<int>(px(x)) - 40, h - bottom + 2, 80, 16), Qt::AlignCenter, QString::number(x, 'g', 3));
   }
-  const QColor colours[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44), QColor(214, 39, 40)};
+  const QColor colours[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44), QColor(214, 39, 40),
+                            QColor(148, 103, 189), QColor(140, 86, 75), QColor(227, 119, 194), QColor(127, 127, 127)};
   for (std::size_t k = 0; k < curves.size(); ++k) {
     const RewardCurve& c = curves[k];
     QPainterPath path;
@@ -75,7 +76,7 @@ void WriteRewardPlot(const std::vector<RewardCurve>& curves, const std::string& 
       const QPointF pt(px(c.steps[i]), py(c.mean_return[i]));
       if (i == 0) path.moveTo(pt); else path.lineTo(pt);
     }
-    p.setPen(QPen(colours[k % 4], 2));
+    p.setPen(QPen(colours[k % std::size(colours)], 2));
     p.drawPath(path);
     p.drawText(left + 10, top + 20 + 18 * static_cast<int>(k), QString::fromStdString(c.label));
   }

@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # Copies what must outlive a training session into models/bdmg/training/: per stage the log, the
 # reward plot, the latest checkpoint and the stage's final (or latest) policy, and the combined
-# reward plot. The curriculum resumes from these with:
-#   mkdir -p runs && cp -r models/bdmg/training runs/curriculum && scripts/train_curriculum.sh
+# reward plot. scripts/train_curriculum.sh resumes a stage from RUN_DIR/<stage>/checkpoint_latest.ckpt.
 # Usage: scripts/snapshot_training.sh [RUN_DIR]   (default runs/curriculum)
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -88,9 +89,18 @@ ALTER TABLE transitions ADD COLUMN xcom_y REAL;
 ALTER TABLE transitions ADD COLUMN xcom_margin REAL;
 )sql";
 
-constexpr std::array<Migration, 2> kProcessMigrations = {{
+// recognizer feature spec v3: the exo joints' velocities (ExoJoint order), NULL in older rows
+constexpr std::string_view kProcessV3 = R"sql(
+ALTER TABLE transitions ADD COLUMN qd_right_hip REAL;
+ALTER TABLE transitions ADD COLUMN qd_left_hip REAL;
+ALTER TABLE transitions ADD COLUMN qd_right_knee REAL;
+ALTER TABLE transitions ADD COLUMN qd_left_knee REAL;
+)sql";
+
+constexpr std::array<Migration, 3> kProcessMigrations = {{
     {1, "dataset runs, transitions, PSO corrections", kProcessV1},
     {2, "XCoM of recognizer feature spec v2", kProcessV2},
+    {3, "exo joint velocities of recognizer feature spec v3", kProcessV3},
 }};
 
 // transition columns after id, in the order Bind/Read use them
@@ -103,10 +113,11 @@ std::string TransitionColumns() {
        "left_thigh_x, left_thigh_z, right_shank_x, right_shank_z, left_shank_x, left_shank_z, "
        "command_right_hip, command_left_hip, command_right_knee, command_left_knee, "
        "nearest_right_hip, nearest_left_hip, nearest_right_knee, nearest_left_knee, inside, "
-       "balanced_next, force_next_n, force_leg_next, fallen_next";
+       "balanced_next, force_next_n, force_leg_next, fallen_next, qd_right_hip, qd_left_hip, "
+       "qd_right_knee, qd_left_knee";
   return c;
 }
-constexpr int kTransitionColumnCount = 14 + 30 + 5 + 8 + 8 + 5;
+constexpr int kTransitionColumnCount = 14 + 30 + 5 + 8 + 8 + 5 + 4;
 
 std::string UtcNow() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -288,6 +299,7 @@ void ProcessDatabase::InsertTransitions(int64_t run_id, std::span<const ProcessS
     bind(p.force_next_n);
     bind(static_cast<int>(p.force_leg_next));
     bind(p.fallen_next ? 1 : 0);
+    for (double qd : in.exo_qd) bind(qd);
     s.Run();
   }
   tx.Commit();
@@ -367,6 +379,12 @@ std::vector<StoredTransition> ProcessDatabase::LoadTransitions(
     p.force_next_n = s.Double(k++);
     p.force_leg_next = LegFromInt(s.Int64(k++));
     p.fallen_next = s.Int64(k++) != 0;
+    // rows collected before spec v3 have no velocities: NaN, which the compliance data set
+    // refuses (core/learn/recognizer_training.h); the balance set and the corrector need none
+    for (double& qd : in.exo_qd) {
+      qd = s.IsNull(k) ? std::numeric_limits<double>::quiet_NaN() : s.Double(k);
+      ++k;
+    }
     out.push_back(t);
   }
   return out;

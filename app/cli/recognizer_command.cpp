@@ -1,14 +1,17 @@
 // exobalance-cli recognizer train --db FILE [--out DIR] [--which balance|compliance|both]
 //   [--epochs N] [--lr RATE] [--final-lr RATE] [--batch N] [--seed N] [--split-seed N]
 //   [--test-fraction F]
-// exobalance-cli recognizer evaluate --db FILE [--models DIR] [--json]
+// exobalance-cli recognizer evaluate --db FILE [--models DIR] [--samples held-out|all] [--json]
 //
 // Trains the balance (Table 4) and compliance (Table 5) prediction networks on a process
 // database, split by episode, and writes DIR/balance.model, DIR/compliance.model and
 // DIR/training.json (loss curves, sizes, held-out figures). evaluate recomputes the held-out
 // figures of the models in DIR on the same split (the split seed and fraction are in each
-// model's metadata); --json prints {"balance": {...}, "compliance": {...}} with the accuracy,
-// precision and recall of the abnormal class and the number of held-out samples.
+// model's metadata), or on every sample with --samples all (a database the networks never saw);
+// --json prints {"balance": {...}, "compliance": {...}} with the accuracy, precision and recall of
+// the abnormal class, the number of samples, the persistence baseline (the next step's condition
+// = this step's: "persistence", with counts) and "beats_persistence" (a higher accuracy and a
+// higher recall than persistence), and the same per source of the data ("by_source").
 
 #include <algorithm>
 #include <chrono>
@@ -16,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 
 #include "app/cli/cli_args.h"
 #include "app/cli/recognizer_commands.h"
@@ -106,9 +110,24 @@ int Train(const Args& args) {
   return 0;
 }
 
+// The network's and persistence's figures on `indices`, and which one wins.
+nlohmann::json CompareWithPersistence(const SupervisedModel& model, const RecognizerDataset& set,
+                                      const std::vector<Eigen::Index>& indices) {
+  const BinaryMetrics m = EvaluateRecognizerNetwork(model, set, indices);
+  const BinaryMetrics persistence = EvaluatePersistence(set, indices);
+  nlohmann::json j = MetricsJson(m);
+  j["persistence"] = MetricsJson(persistence);
+  j["beats_persistence"] = BeatsPersistence(m, persistence);
+  return j;
+}
+
 int Evaluate(const Args& args) {
   if (!args.Has("db")) throw UsageError("--db FILE is required");
   const std::string db_path = args.String("db", "");
+  const std::string samples = args.String("samples", "held-out");
+  if (samples != "held-out" && samples != "all") {
+    throw UsageError("--samples must be held-out or all, got '" + samples + "'");
+  }
   if (!fs::exists(db_path))
     throw std::runtime_error("process database '" + db_path + "' does not exist");
   const std::string dir = args.String("models", DefaultRecognizerDir());
@@ -125,39 +144,53 @@ int Evaluate(const Args& args) {
                                       ? MakeBalanceDataset(data.samples, data.keys)
                                       : MakeComplianceDataset(data.samples, data.keys);
     const EpisodeSplit split = SplitByEpisode(set.episode_keys, fraction, seed);
+    // --samples all: every sample, for a database the networks never saw (another seed)
+    std::vector<Eigen::Index> test = split.test;
+    if (samples == "all") {
+      test.resize(static_cast<std::size_t>(set.size()));
+      for (Eigen::Index i = 0; i < set.size(); ++i) test[static_cast<std::size_t>(i)] = i;
+    }
     const auto t0 = std::chrono::steady_clock::now();
-    const BinaryMetrics m = EvaluateRecognizerNetwork(*model, set, split.test);
+    j[name] = CompareWithPersistence(*model, set, test);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    j[name] = MetricsJson(m);
-    // baselines on the same held-out samples: the majority class, and persistence (the next
-    // step's condition equals this step's)
-    BinaryMetrics persistence;
+    // baselines on the same samples: the majority class, and persistence (the next step's
+    // condition equals this step's; also j[name]["persistence"], with its counts)
     int64_t abnormal = 0;
-    for (Eigen::Index i : split.test) {
-      const auto k = static_cast<std::size_t>(i);
-      persistence.Add(set.abnormal[k] != 0, set.abnormal_now[k] != 0);
-      abnormal += set.abnormal[k];
-    }
-    const double n = static_cast<double>(split.test.size());
+    for (Eigen::Index i : test) abnormal += set.abnormal[static_cast<std::size_t>(i)];
+    const double n = static_cast<double>(test.size());
     j[name]["baselines"] = {
         {"majority_class_accuracy",
          n > 0 ? Number(std::max<double>(abnormal, n - abnormal) / n) : nlohmann::json()},
-        {"persistence", MetricsJson(persistence, false)}};
+        {"persistence", MetricsJson(EvaluatePersistence(set, test), false)}};
+    j[name]["samples"] = samples;
     j[name]["train_samples"] = split.train.size();
     j[name]["batch_forward_us_per_sample"] =
-        split.test.empty() ? nlohmann::json()
-                           : Number(1e6 * seconds / static_cast<double>(split.test.size()));
+        test.empty() ? nlohmann::json() : Number(1e6 * seconds / static_cast<double>(test.size()));
+    // the same comparison per source of the data (training stage k, evaluation)
+    std::map<std::string, std::vector<Eigen::Index>> by_source;
+    for (Eigen::Index i : test) {
+      const StoredTransition& row = data.rows[set.origin[static_cast<std::size_t>(i)]];
+      by_source[ProcessSourceName(row.source)].push_back(i);
+    }
+    for (const auto& [source, indices] : by_source) {
+      j[name]["by_source"][source] = CompareWithPersistence(*model, set, indices);
+    }
   }
   if (args.Flag("json")) {
     std::cout << j.dump() << "\n";
   } else {
     for (const char* name : {"balance", "compliance"}) {
       const auto& m = j[name];
+      const auto& p = m["persistence"];
       std::cout << name << ": accuracy " << m["accuracy"].dump() << ", abnormal-class precision "
                 << m["precision"].dump() << ", recall " << m["recall"].dump() << " on "
-                << m["test_samples"].dump() << " held-out samples (" << m["abnormal_samples"].dump()
-                << " abnormal)\n";
+                << m["test_samples"].dump() << " " << samples << " samples ("
+                << m["abnormal_samples"].dump() << " abnormal); persistence "
+                << p["accuracy"].dump() << " / " << p["precision"].dump() << " / "
+                << p["recall"].dump() << ": "
+                << (m["beats_persistence"].get<bool>() ? "beats" : "does not beat")
+                << " persistence\n";
     }
   }
   return 0;
@@ -175,7 +208,7 @@ int RecognizerCommand(const std::vector<std::string>& argv) {
                        "split-seed", "test-fraction"},
                       {}));
   }
-  if (sub == "evaluate") return Evaluate(Args(rest, {"db", "models"}, {"json"}));
+  if (sub == "evaluate") return Evaluate(Args(rest, {"db", "models", "samples"}, {"json"}));
   throw UsageError("unknown recognizer subcommand '" + sub + "' (train | evaluate)");
 }
 

@@ -17,20 +17,28 @@ int InputsOf(Kind kind) {
                                      : kCorrectorFeatureCount;
 }
 
+// the first spec version with this code's vector of `kind` (core/control/recognizer_input.h)
+uint32_t SpecSince(Kind kind) {
+  return kind == Kind::kBalance      ? kBalanceSpecSince
+         : kind == Kind::kCompliance ? kComplianceSpecSince
+                                     : kCorrectorSpecSince;
+}
+
 const std::shared_ptr<const SupervisedModel>& Require(
     const std::shared_ptr<const SupervisedModel>& model, Kind kind) {
   const std::string name(SupervisedModel::KindName(kind));
   if (!model) throw std::invalid_argument("optimal gait controller: no " + name + " model");
   if (model->kind() != kind || model->InputSize() != InputsOf(kind) ||
       model->OutputSize() != OutputsOf(kind) ||
-      model->feature_spec_version() != kRecognizerSpecVersion) {
+      model->feature_spec_version() < SpecSince(kind) ||
+      model->feature_spec_version() > kRecognizerSpecVersion) {
     throw std::invalid_argument(
         "optimal gait controller: the " + name + " model is a " +
         std::string(SupervisedModel::KindName(model->kind())) + " network " +
         std::to_string(model->InputSize()) + " -> " + std::to_string(model->OutputSize()) +
         " of spec " + std::to_string(model->feature_spec_version()) + ", expected " +
         std::to_string(InputsOf(kind)) + " -> " + std::to_string(OutputsOf(kind)) + " of spec " +
-        std::to_string(kRecognizerSpecVersion));
+        std::to_string(SpecSince(kind)) + " to " + std::to_string(kRecognizerSpecVersion));
   }
   return model;
 }
@@ -64,7 +72,8 @@ double CorrectedVelocity(double x, double y, double z, double qd_x, double qd_y)
 
 std::shared_ptr<const SupervisedModel> LoadRecognizerModel(const std::string& path, Kind kind) {
   return std::make_shared<const SupervisedModel>(
-      SupervisedModel::Load(path, {kind, kRecognizerSpecVersion, InputsOf(kind), OutputsOf(kind)}));
+      SupervisedModel::Load(path, {kind, kRecognizerSpecVersion, InputsOf(kind), OutputsOf(kind),
+                                   SpecSince(kind)}));
 }
 
 AbnormalCommandRecognizer::AbnormalCommandRecognizer(

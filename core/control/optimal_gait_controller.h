@@ -121,7 +121,8 @@ class OptimalGaitController final : public Controller {
   bool yield_on_overload_ = false;
 };
 
-/// Loads a model file with the expectations of `kind` under spec kRecognizerSpecVersion.
+/// Loads a model file with the expectations of `kind` under spec kRecognizerSpecVersion; files
+/// of older specs whose vector of `kind` is unchanged load too (kBalanceSpecSince ...).
 /// Throws std::runtime_error naming the file.
 std::shared_ptr<const SupervisedModel> LoadRecognizerModel(const std::string& path,
                                                            SupervisedModel::Kind kind);

@@ -34,6 +34,23 @@ double StrapForceAtCommand(const RecognizerInput& in, const double* command) noe
   return kStrapStiffnessNPerM * std::sqrt(dx * dx + dz * dz);
 }
 
+double StrapForceAhead(const RecognizerInput& in, double dt_s) noexcept {
+  if (in.force_leg == ForceLeg::kNone) return 0.0;
+  const auto s = static_cast<std::size_t>(in.force_leg);  // ForceLeg order = ExoJoint order
+  const double r = s < 2 ? kThighCentreRadiusM : kShankCentreRadiusM;
+  const double theta = in.q[kExoJointIndex[s]];
+  const double ahead = theta + in.exo_qd[s] * dt_s;
+  // centre (x, z) = (−r sin θ, −r cos θ): the displacement from θ to θ + θ̇ dt
+  const double dx = -r * (std::sin(ahead) - std::sin(theta));
+  const double dz = -r * (std::cos(ahead) - std::cos(theta));
+  const double fx = in.force[0] - kStrapStiffnessNPerM * dx;
+  const double fz = in.force[2] - kStrapStiffnessNPerM * dz;
+  if (fx * in.force[0] <= 0) return 0.0;  // the centre reached or passed the aim
+  const double f = std::sqrt(fx * fx + fz * fz);
+  if (f < kFMinN) return 0.0;
+  return std::min(f, SegmentFMaxN(in.force_leg));
+}
+
 void FillRecognizerInput(const RobotState& s, const std::array<double, kExoJointCount>& command,
                          const ReferenceGait& gait, RecognizerInput* out) noexcept {
   // same frame as the BDMG's observation (core/control/observation.cpp): relative to the
@@ -59,6 +76,7 @@ void FillRecognizerInput(const RobotState& s, const std::array<double, kExoJoint
   out->force = {s.force_local.x(), s.force_local.y(), s.force_local.z()};
   out->force_leg = s.force_leg;
   out->segment_centre = SegmentCentresFromAngles(s.q);
+  for (std::size_t e = 0; e < kExoJointCount; ++e) out->exo_qd[e] = s.qd[kExoJointIndex[e]];
   out->command = command;
   std::array<double, kExoJointCount> exo_q;
   for (std::size_t e = 0; e < kExoJointCount; ++e) exo_q[e] = s.q[kExoJointIndex[e]];
@@ -91,6 +109,14 @@ float* WriteComplianceState(const RecognizerInput& in, float* o) {
   return o;
 }
 
+float* WriteComplianceMotion(const RecognizerInput& in, float* o) {
+  *o++ = static_cast<float>(std::sqrt(in.force[0] * in.force[0] + in.force[1] * in.force[1] +
+                                      in.force[2] * in.force[2]));
+  for (double qd : in.exo_qd) *o++ = static_cast<float>(qd);
+  *o++ = static_cast<float>(StrapForceAhead(in, kStrapForceAheadS));
+  return o;
+}
+
 float* WriteExo(const std::array<double, kExoJointCount>& v, float* o) {
   for (double x : v) *o++ = static_cast<float>(x);
   return o;
@@ -103,7 +129,7 @@ void BalanceFeatures(const RecognizerInput& in, float* out) noexcept {
 }
 
 void ComplianceFeatures(const RecognizerInput& in, float* out) noexcept {
-  WriteExo(in.command, WriteComplianceState(in, out));
+  WriteExo(in.command, WriteComplianceMotion(in, WriteComplianceState(in, out)));
 }
 
 void CorrectorFeatures(const RecognizerInput& in, float* out) noexcept {

@@ -27,16 +27,25 @@
 //                       thigh about hip_y, 0.19 m shank about knee_y; sagittal, as §5.2's force
 //                       model and the admittance controller), so that every backend (MuJoCo or
 //                       the CAN bus) yields the same inputs without further sensors.
+//        exo_qd         hip and knee sagittal joint velocities, ExoJoint order, rad/s      (v3)
 //   X    command        the BDMG's hip and knee sagittal position commands, ExoJoint order, rad
 //   Y    nearest        §4.1's extreme point: ReferenceGait::NearestPoint of the measured exo
 //                       joint angles (L2 over the four), ExoJoint order, rad
 //   (not a feature)     f_max of the loaded segment, N (RobotState::force_f_max)
 //
-// Feature vectors of spec v2 (floats, in this order):
+// Feature vectors of spec v3 (floats, in this order):
 //   balance    (43) = zmp 2, support_centre 2, xcom 2, xcom_margin 1, balanced 1, hull_points 1,
-//                     q 30 | X 4
-//   compliance (19) = force 3, force_leg one-hot 4 (all 0 for kNone), segment_centre 8 | X 4
-//   corrector  (62) = balance M_B 39 | compliance M_S 15 | X 4 | Y 4
+//                     q 30 | X 4                                            (as in v2)
+//   compliance (25) = force 3, force_leg one-hot 4 (all 0 for kNone), segment_centre 8 |
+//                     (v3) |F| 1, exo_qd 4, StrapForceAhead(kStrapForceAheadS) 1 | X 4
+//   corrector  (62) = balance M_B 39 | compliance M_S 15 | X 4 | Y 4       (as in v2)
+// Decision (v3; docs/decisions/recognizer-persistence.md): the v2 compliance network
+// lost to persistence (next label = this label) on held-out data: it saw the force and the
+// segments' positions but not how they move, so it could not tell a force about to cross the
+// tolerance or to end (the leg reaching the wearer's aim) from one that stays. v3 adds the
+// motion: the joint velocities, |F| itself, and §5.2's strap law carried one control step ahead
+// at those velocities. The balance and corrector vectors did not change, so their v2 files
+// still load (kBalanceSpecSince, kCorrectorSpecSince); a v2 compliance file is refused.
 // X is last in the balance and compliance vectors (kBalanceCommandOffset,
 // kComplianceCommandOffset): the PSO rewrites only those four rows per particle.
 //
@@ -63,15 +72,23 @@
 namespace exo {
 
 /// Version of the recognizer / corrector input layout. Bump on any change of the features.
-inline constexpr uint32_t kRecognizerSpecVersion = 2;
+inline constexpr uint32_t kRecognizerSpecVersion = 3;
+/// The first spec version with this code's vector of each network: files from it on load.
+inline constexpr uint32_t kBalanceSpecSince = 2;
+inline constexpr uint32_t kComplianceSpecSince = 3;
+inline constexpr uint32_t kCorrectorSpecSince = 2;
 inline constexpr int kBalanceStateSize = 39;     ///< M_B
 inline constexpr int kComplianceStateSize = 15;  ///< M_S
+inline constexpr int kComplianceMotionSize = 6;  ///< (v3) |F|, exo_qd, StrapForceAhead
 inline constexpr int kBalanceFeatureCount = kBalanceStateSize + 4;
-inline constexpr int kComplianceFeatureCount = kComplianceStateSize + 4;
+inline constexpr int kComplianceFeatureCount = kComplianceStateSize + kComplianceMotionSize + 4;
 inline constexpr int kCorrectorFeatureCount = kBalanceStateSize + kComplianceStateSize + 8;
 /// Index of X's first entry in the balance / compliance feature vectors.
 inline constexpr int kBalanceCommandOffset = kBalanceStateSize;
-inline constexpr int kComplianceCommandOffset = kComplianceStateSize;
+inline constexpr int kComplianceCommandOffset = kComplianceStateSize + kComplianceMotionSize;
+/// Horizon of the v3 strap-force feature, s: one 50 Hz control step (SimConfig::control_dt),
+/// the recognizer's "next time step" (§3.2). Part of the spec: a file's features were made with it.
+inline constexpr double kStrapForceAheadS = 0.02;
 
 /// Strap centre radii of §5.2 / DESIGN.md "Interaction force", m.
 inline constexpr double kThighCentreRadiusM = 0.24;
@@ -112,6 +129,7 @@ struct RecognizerInput {
   std::array<double, 3> force{};
   ForceLeg force_leg = ForceLeg::kNone;
   std::array<double, 8> segment_centre{};  ///< (x, z) × ForceLeg order
+  std::array<double, kExoJointCount> exo_qd{};  ///< (v3) exo joint velocities, ExoJoint order, rad/s
   // X and Y
   std::array<double, kExoJointCount> command{};
   std::array<double, kExoJointCount> nearest{};
@@ -134,7 +152,14 @@ std::array<double, 8> SegmentCentresFromAngles(const std::array<double, kJointCo
 /// At the measured joint angle it is |F|. Any thread; never allocates, never throws.
 double StrapForceAtCommand(const RecognizerInput& in, const double* command) noexcept;
 
-/// Writes the spec-v2 feature vectors (kBalanceFeatureCount / kComplianceFeatureCount /
+/// §5.2's strap force, N, `dt_s` ahead if the loaded joint kept its measured velocity: the
+/// force moves by −k times the segment centre's displacement, ends (0) when the centre passes
+/// the wearer's aim (F_x changes sign) or drops below f_min, and saturates at the segment's
+/// f_max. A saturated force hides how far the aim lies, so it is then a lower bound. 0 with no
+/// force. Any thread; never allocates, never throws.
+double StrapForceAhead(const RecognizerInput& in, double dt_s) noexcept;
+
+/// Writes the spec-v3 feature vectors (kBalanceFeatureCount / kComplianceFeatureCount /
 /// kCorrectorFeatureCount floats). Never allocate.
 void BalanceFeatures(const RecognizerInput& in, float* out) noexcept;
 void ComplianceFeatures(const RecognizerInput& in, float* out) noexcept;

@@ -1,5 +1,6 @@
 #include "core/control/supervised_model.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -90,10 +91,16 @@ SupervisedModel SupervisedModel::Load(const std::string& path, const Expectation
             ", expected " + std::string(KindName(expectations.kind)) + ")");
   }
   const uint32_t spec = in.U32();
-  if (spec != expectations.feature_spec_version) {
+  const uint32_t newest = expectations.feature_spec_version;
+  const uint32_t oldest = expectations.oldest_feature_spec_version != 0
+                              ? std::min(expectations.oldest_feature_spec_version, newest)
+                              : newest;
+  if (spec < oldest || spec > newest) {
     in.Fail("feature-spec mismatch (file " + std::to_string(spec) + ", code " +
-            std::to_string(expectations.feature_spec_version) +
-            "): the model was trained on a different input layout");
+            std::to_string(newest) +
+            (oldest != newest ? "; loads " + std::to_string(oldest) + " to " + std::to_string(newest)
+                              : std::string()) +
+            "): the model was trained on a different input layout; train it again");
   }
   const auto input_size = static_cast<int>(in.U32());
   const auto output_size = static_cast<int>(in.U32());

@@ -48,6 +48,9 @@ class SupervisedModel {
     uint32_t feature_spec_version = 0;
     int input_size = -1;   ///< or -1 for any
     int output_size = -1;  ///< or -1 for any
+    /// Files of spec versions from this one to feature_spec_version load (their vector of this
+    /// kind is the code's); 0: only feature_spec_version.
+    uint32_t oldest_feature_spec_version = 0;
   };
 
   /// Buffers for Predict (one per calling thread; allocate outside the real-time tick).
@@ -88,7 +91,7 @@ class SupervisedModel {
   void Save(const std::string& path) const;
   /// Reads a file. Throws std::runtime_error "supervised model file '<path>': <what>" with what =
   /// not found, truncated, bad magic, wrong format version, checksum mismatch, kind mismatch
-  /// (file X, expected Y), feature-spec mismatch (file X, code Y) or shape mismatch (...).
+  /// (file X, expected Y), feature-spec mismatch (file X, code Y; loads A to B) or shape mismatch (...).
   static SupervisedModel Load(const std::string& path, const Expectations& expectations);
 
  private:

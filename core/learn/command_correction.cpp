@@ -42,8 +42,8 @@ CommandObjective::CommandObjective(const SupervisedModel& balance,
       compliance.InputSize() != kComplianceFeatureCount || balance.OutputSize() != 2 ||
       compliance.OutputSize() != 1) {
     throw std::invalid_argument(
-        "CommandObjective: needs a balance network 39 -> 2 and a compliance "
-        "network 19 -> 1");
+        "CommandObjective: needs a balance network " + std::to_string(kBalanceFeatureCount) +
+        " -> 2 and a compliance network " + std::to_string(kComplianceFeatureCount) + " -> 1");
   }
 }
 

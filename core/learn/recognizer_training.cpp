@@ -52,6 +52,7 @@ RecognizerDataset MakeBalanceDataset(std::span<const ProcessSample> samples,
     d.abnormal.push_back(s.ImbalanceNext() ? 1 : 0);
     d.leg_now.push_back(s.input.force_leg);
     d.abnormal_now.push_back(s.input.balanced ? 0 : 1);
+    d.origin.push_back(picked[static_cast<std::size_t>(k)]);
   }
   return d;
 }
@@ -71,6 +72,16 @@ RecognizerDataset MakeComplianceDataset(std::span<const ProcessSample> samples,
   d.targets.resize(1, n);
   for (Eigen::Index k = 0; k < n; ++k) {
     const ProcessSample& s = samples[picked[static_cast<std::size_t>(k)]];
+    for (double qd : s.input.exo_qd) {
+      if (!std::isfinite(qd)) {
+        throw std::invalid_argument(
+            "compliance sample " + std::to_string(picked[static_cast<std::size_t>(k)]) +
+            " (episode key " + std::to_string(keys[picked[static_cast<std::size_t>(k)]]) +
+            ", step " + std::to_string(s.step) +
+            ") has no joint velocities: it was collected before recognizer feature spec v3; "
+            "collect the dataset again (exobalance-cli dataset collect)");
+      }
+    }
     ComplianceFeatures(s.input, d.features.col(k).data());
     d.targets(0, k) = static_cast<float>(s.force_next_n) / kComplianceOutputScaleN;
     d.episode_keys.push_back(keys[picked[static_cast<std::size_t>(k)]]);
@@ -80,6 +91,7 @@ RecognizerDataset MakeComplianceDataset(std::span<const ProcessSample> samples,
         std::sqrt(s.input.force[0] * s.input.force[0] + s.input.force[1] * s.input.force[1] +
                   s.input.force[2] * s.input.force[2]);
     d.abnormal_now.push_back(AtOrAboveTolerance(f_now, s.input.force_leg) ? 1 : 0);
+    d.origin.push_back(picked[static_cast<std::size_t>(k)]);
   }
   return d;
 }
@@ -103,6 +115,21 @@ std::vector<uint8_t> PredictAbnormal(const SupervisedModel& model, const Recogni
     }
   }
   return flags;
+}
+
+BinaryMetrics EvaluatePersistence(const RecognizerDataset& data,
+                                  const std::vector<Eigen::Index>& indices) {
+  BinaryMetrics m;
+  for (Eigen::Index i : indices) {
+    const auto k = static_cast<std::size_t>(i);
+    m.Add(data.abnormal[k] != 0, data.abnormal_now[k] != 0);
+  }
+  return m;
+}
+
+bool BeatsPersistence(const BinaryMetrics& network, const BinaryMetrics& persistence) {
+  // NaN compares false: an undefined recall never beats
+  return network.Accuracy() > persistence.Accuracy() && network.Recall() > persistence.Recall();
 }
 
 BinaryMetrics EvaluateRecognizerNetwork(const SupervisedModel& model, const RecognizerDataset& data,
@@ -150,8 +177,11 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
   const Eigen::MatrixXf train_t = SelectColumns(data.targets, train);
   const Eigen::MatrixXf val_x = normalizer.Normalize(SelectColumns(data.features, validation));
   const Eigen::MatrixXf val_t = SelectColumns(data.targets, validation);
+  // compliance: the absolute error, whose minimiser is the conditional median of f_{t+1}, not
+  // its mean (docs/decisions/recognizer-persistence.md): where a saturated force either stays
+  // or ends, the mean falls below the flag while the likely outcome is the overload
   const SupervisedLoss loss =
-      balance ? SupervisedLoss::kSoftmaxCrossEntropy : SupervisedLoss::kMeanSquared;
+      balance ? SupervisedLoss::kSoftmaxCrossEntropy : SupervisedLoss::kMeanAbsolute;
   SupervisedReport report = TrainSupervised(net, train_x, train_t, loss, o.optimiser,
                                             validation.empty() ? nullptr : &val_x,
                                             validation.empty() ? nullptr : &val_t, progress);
@@ -160,6 +190,7 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
   SupervisedModel model(data.kind, kRecognizerSpecVersion, std::move(net), std::move(normalizer),
                         std::move(scale));
   const BinaryMetrics test = EvaluateRecognizerNetwork(model, data, split.test);
+  const BinaryMetrics persistence = EvaluatePersistence(data, split.test);
 
   int64_t abnormal_train = 0;
   for (Eigen::Index i : train) abnormal_train += data.abnormal[static_cast<std::size_t>(i)];
@@ -168,7 +199,7 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
   meta["feature_spec_version"] = kRecognizerSpecVersion;
   meta["hidden"] = hidden;
   meta["activation"] = "relu";
-  meta["loss"] = balance ? "softmax cross-entropy" : "squared error on f/100 N";
+  meta["loss"] = balance ? "softmax cross-entropy" : "absolute error on f/100 N (median)";
   meta["optimiser"] = {{"name", "adam"},
                        {"learning_rate", o.optimiser.learning_rate},
                        {"final_learning_rate", o.optimiser.final_learning_rate},
@@ -188,6 +219,8 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
   meta["best_epoch"] = report.best_epoch;
   meta["train_seconds"] = report.seconds;
   meta["test"] = MetricsJson(test);
+  meta["test_persistence"] = MetricsJson(persistence);
+  meta["beats_persistence"] = BeatsPersistence(test, persistence);
   if (!balance) {
     meta["abnormal_definition"] = "f_{t+1} >= min(f_max of the segment, 180 N)";
   } else {
@@ -198,6 +231,7 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
   RecognizerTrainingResult r{std::move(model),
                              std::move(report),
                              test,
+                             persistence,
                              static_cast<int64_t>(train.size()),
                              static_cast<int64_t>(validation.size()),
                              static_cast<int64_t>(split.test.size())};

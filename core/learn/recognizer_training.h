@@ -34,13 +34,15 @@ struct RecognizerDataset {
   /// the abnormal condition at t itself (b_t = 0; |F_t| above tolerance): the persistence
   /// baseline "the next step is as this one", against which a predictor must be judged
   std::vector<uint8_t> abnormal_now;
+  std::vector<std::size_t> origin;  ///< index of each sample in the span it was made from
   Eigen::Index size() const { return features.cols(); }
 };
 
 /// The balance data set of the samples in kBalanceSet; `keys[i]` is sample i's episode key.
 RecognizerDataset MakeBalanceDataset(std::span<const ProcessSample> samples,
                                      std::span<const int64_t> keys);
-/// The compliance data set of the samples in kComplianceSet.
+/// The compliance data set of the samples in kComplianceSet. Throws std::invalid_argument naming
+/// the first sample without joint velocities (NaN: collected before feature spec v3).
 RecognizerDataset MakeComplianceDataset(std::span<const ProcessSample> samples,
                                         std::span<const int64_t> keys);
 
@@ -55,11 +57,13 @@ struct RecognizerTrainingOptions {
 };
 
 /// Result of training: the model (its metadata JSON records the options, split, sizes and
-/// figures), the report and the held-out confusion counts.
+/// figures, persistence's and whether it beats persistence), the report and the held-out
+/// confusion counts.
 struct RecognizerTrainingResult {
   SupervisedModel model;
   SupervisedReport report;
   BinaryMetrics test;
+  BinaryMetrics test_persistence;  ///< the persistence baseline on the same held-out samples
   int64_t train_samples = 0, validation_samples = 0, test_samples = 0;
 };
 
@@ -76,6 +80,15 @@ RecognizerTrainingResult TrainRecognizerNetwork(const RecognizerDataset& data,
 std::vector<uint8_t> PredictAbnormal(const SupervisedModel& model, const RecognizerDataset& data,
                                      const std::vector<Eigen::Index>& indices,
                                      double balance_threshold = 0.5);
+/// Confusion counts of the persistence baseline on samples `indices` of `data`: the next step's
+/// abnormal condition predicted as this step's (`abnormal_now`).
+BinaryMetrics EvaluatePersistence(const RecognizerDataset& data,
+                                  const std::vector<Eigen::Index>& indices);
+/// Whether a network's counts beat persistence's on the same samples (issue 23): a higher
+/// accuracy and a higher recall of the abnormal class. False when a recall is undefined (no
+/// abnormal sample): nothing shows that it predicts better than "as now".
+bool BeatsPersistence(const BinaryMetrics& network, const BinaryMetrics& persistence);
+
 /// Confusion counts of `model` on samples `indices` of `data`.
 BinaryMetrics EvaluateRecognizerNetwork(const SupervisedModel& model, const RecognizerDataset& data,
                                         const std::vector<Eigen::Index>& indices,

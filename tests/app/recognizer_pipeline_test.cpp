@@ -47,7 +47,39 @@ class RecognizerPipelineTest : public QObject {
         QVERIFY2(n.contains(k), qPrintable(QString("%1.%2").arg(net, k)));
       }
       QVERIFY(n["test_samples"].toInt() > 0);
+      // issue 23: each network against persistence (next label = this label) on the same samples
+      const QJsonObject p = n["persistence"].toObject();
+      for (const char* k : {"accuracy", "precision", "recall", "test_samples", "confusion"}) {
+        QVERIFY2(p.contains(k), qPrintable(QString("%1.persistence.%2").arg(net, k)));
+      }
+      QCOMPARE(p["test_samples"].toInt(), n["test_samples"].toInt());
+      QVERIFY2(n["beats_persistence"].isBool(), net);
+      const bool beats = n["accuracy"].toDouble() > p["accuracy"].toDouble() &&
+                         n["recall"].toDouble() > p["recall"].toDouble();
+      QCOMPARE(n["beats_persistence"].toBool(), beats);
+      // and per source: this database holds the evaluation source only
+      const QJsonObject by_source = n["by_source"].toObject();
+      QCOMPARE(by_source.keys(), QStringList{"evaluation"});
+      QCOMPARE(by_source["evaluation"].toObject()["test_samples"].toInt(), n["test_samples"].toInt());
+      QVERIFY(by_source["evaluation"].toObject()["beats_persistence"].isBool());
     }
+  }
+
+  // --samples all: every sample of a database the networks never saw, not only its held-out part
+  void recognizerEvaluateOnAllSamples() {
+    const CliResult all = Cli({"recognizer", "evaluate", "--db", db_, "--models", dir_.filePath("rec1"),
+                               "--samples", "all", "--json"});
+    QVERIFY2(all.code == 0, qPrintable(Describe(all)));
+    const CliResult held = Cli({"recognizer", "evaluate", "--db", db_, "--models", dir_.filePath("rec1"), "--json"});
+    for (const char* net : {"balance", "compliance"}) {
+      QCOMPARE(Json(all)[net].toObject()["test_samples"].toInt(), 3000);
+      QCOMPARE(Json(all)[net].toObject()["samples"].toString(), QString("all"));
+      QVERIFY(Json(held)[net].toObject()["test_samples"].toInt() < 3000);
+    }
+    const CliResult bad = Cli({"recognizer", "evaluate", "--db", db_, "--models", dir_.filePath("rec1"),
+                               "--samples", "some"});
+    QCOMPARE(bad.code, 2);
+    QVERIFY2(bad.err.contains("--samples") && bad.err.contains("some"), qPrintable(bad.err));
   }
 
   void correctionsAreReusedOnlyByTheirRecognizer() {

@@ -43,6 +43,7 @@ ProcessSample MakeSample(int episode, int step) {
     s.input.segment_centre[k] = -0.01 * static_cast<double>(k) - 0.001 * x;
   s.input.command = {0.1, -0.2, 0.3 + 0.001 * x, 0.4};
   s.input.nearest = {-0.1, 0.2, 0.5, 0.0625};
+  s.input.exo_qd = {1.5 + 0.001 * x, -2.25, 0.125, -0.5};
   s.input.balanced = step % 3 == 0;
   s.balanced_next = step % 4 == 0;
   s.force_next_n = 50.0 + 10 * step;
@@ -69,6 +70,7 @@ void Compare(const ProcessSample& a, const ProcessSample& b) {
   QCOMPARE(a.input.segment_centre, b.input.segment_centre);
   QCOMPARE(a.input.command, b.input.command);
   QCOMPARE(a.input.nearest, b.input.nearest);
+  QCOMPARE(a.input.exo_qd, b.input.exo_qd);
   QCOMPARE(a.input.balanced, b.input.balanced);
   QCOMPARE(a.balanced_next, b.balanced_next);
   QCOMPARE(a.force_next_n, b.force_next_n);
@@ -102,7 +104,7 @@ class DatasetSinkTest : public QObject {
     std::vector<ProcessSample> written;
     {
       ProcessDatabase db(Path(dir_));
-      QCOMPARE(db.schema_version(), 2);
+      QCOMPARE(db.schema_version(), 3);
       SqliteDatasetSink sink(db);
       DatasetSink& generic = sink;  // what core/learn sees
       const int64_t run = generic.BeginRun(Run(ProcessSource::kTraining4));
@@ -171,6 +173,22 @@ class DatasetSinkTest : public QObject {
     Statement count = db.Prepare("SELECT count(*) FROM transitions");
     QVERIFY(count.Step());
     QCOMPARE(count.Int64(0), int64_t{2});
+  }
+
+  // rows collected before feature spec v3 have no joint velocities: they load as NaN (the
+  // balance set and the corrector need none; the compliance data set refuses them)
+  void rowsWithoutVelocitiesLoadAsNaN() {
+    ProcessDatabase db(Path(dir_));
+    SqliteDatasetSink sink(db);
+    sink.BeginRun(Run(ProcessSource::kEvaluation));
+    const std::vector<ProcessSample> two{MakeSample(0, 0), MakeSample(0, 1)};
+    sink.Write(two);
+    db.Exec("UPDATE transitions SET qd_right_hip = NULL, qd_left_hip = NULL, qd_right_knee = NULL, "
+            "qd_left_knee = NULL WHERE step = 1");
+    const std::vector<StoredTransition> read = db.LoadTransitions();
+    QCOMPARE(read.size(), std::size_t{2});
+    QCOMPARE(read[0].sample.input.exo_qd, two[0].input.exo_qd);
+    for (double qd : read[1].sample.input.exo_qd) QVERIFY(std::isnan(qd));
   }
 
   void writeBeforeBeginRunIsRefused() {

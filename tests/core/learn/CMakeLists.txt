@@ -5,5 +5,7 @@ exo_add_test(trpo_trainer_test SOURCES trpo_trainer_test.cpp LIBS exo::learn muj
 exo_add_test(rollout_test SOURCES rollout_test.cpp LIBS exo::learn)
 exo_add_test(pso_test SOURCES pso_test.cpp LIBS exo::learn)
 exo_add_test(supervised_test SOURCES supervised_test.cpp LIBS exo::learn TIMEOUT 300)
+exo_add_test(recognizer_training_test SOURCES recognizer_training_test.cpp
+  LIBS exo::learn nlohmann_json::nlohmann_json TIMEOUT 300)
 exo_add_test(command_correction_test SOURCES command_correction_test.cpp LIBS exo::learn)
 exo_add_test(process_collector_test SOURCES process_collector_test.cpp LIBS exo::learn TIMEOUT 300)

@@ -34,6 +34,9 @@
 // checkpoints: without auto-checkpoint on its connection the batches over 40 ms fell from 54 to
 // 1 of ~1,100 (experiment, not shipped).
 //
+// BM_CommitVisible: how soon pushed samples are committed (visible to another connection)
+// without Finish(), against the commit interval (100 ms).
+//
 // Real SQLite files in /tmp (about 1.2 GB for 3.6 M samples), removed afterwards.
 // Re-run: `nice -n 10 build-bench/bench/recorder_bench` (about 9 minutes; a quick check:
 // `--benchmark_filter=samples:60000`).
@@ -48,6 +51,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "bench/database/bench_session.h"
 #include "database/sample_repository.h"
@@ -327,6 +331,47 @@ BENCHMARK(BM_RecorderVsRawInserts)
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kSecond);
+
+// How soon another connection sees what was pushed, without Finish(): 50 samples pushed at
+// once, then polled every millisecond from a second connection; 20 rounds, each on a fresh
+// recorder. Figure: the median within the commit interval plus 50 ms (the writer polls its
+// queue every 10 ms and commits at the interval); the longest is reported, not checked (a
+// descheduled writer). Was sqlite_recorder_test's wall-clock assertion (< 750 ms).
+void BM_CommitVisible(benchmark::State& state) {
+  constexpr int kRounds = 20, kSamples = 50;
+  RecorderOptions options;
+  options.commit_interval = std::chrono::milliseconds(100);
+  std::vector<double> waits;
+  for (auto _ : state) {
+    for (int round = 0; round < kRounds; ++round) {
+      ScratchFile file("commit");
+      Database db(file.path());
+      const int64_t session = PlanSession(db, 1);
+      SqliteRecorder recorder(file.path(), session, "bench", options);
+      SampleRepository samples(db);
+      const auto start = Clock::now();
+      for (int i = 0; i < kSamples; ++i) recorder.PushSample(GaitSample(i, kSessionRateHz));
+      while (samples.CountSamples(session) < kSamples &&
+             Clock::now() - start < std::chrono::seconds(10)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+      waits.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+      recorder.Finish(SessionStatus::kCompleted, "bench");
+    }
+  }
+  std::sort(waits.begin(), waits.end());
+  const double median = waits[waits.size() / 2], longest = waits.back();
+  state.counters["median_ms"] = median;
+  state.counters["max_ms"] = longest;
+  const double limit = static_cast<double>(options.commit_interval.count()) + 50;
+  char what[160];
+  std::snprintf(what, sizeof what,
+                "pushed samples visible to another connection: median %.1f ms <= %.0f ms "
+                "(max %.1f ms): ",
+                median, limit, longest);
+  if (!Check(median <= limit, what)) state.SkipWithError("commits later than the interval");
+}
+BENCHMARK(BM_CommitVisible)->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace exo::bench

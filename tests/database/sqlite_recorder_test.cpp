@@ -1,5 +1,5 @@
 // SqliteRecorder: samples pushed from a control thread arrive in order with every field
-// intact, commits happen at least every commit interval, a stalled writer makes the bounded
+// intact, the writer commits without waiting for Finish(), a stalled writer makes the bounded
 // queue overflow and the overflow is counted and reported, and the session ends marked.
 
 #include "database/sqlite_recorder.h"
@@ -85,23 +85,24 @@ class SqliteRecorderTest : public QObject {
     QVERIFY(!SessionRunLock::IsHeld(db_->file_name(), session_));
   }
 
-  void commitsWithinTheCommitInterval() {
+  // committed by the writer on its own, not only queued: another connection sees them before
+  // Finish(). How soon (the commit interval) is a figure of bench/database/recorder_bench
+  // (BM_CommitVisible), not asserted here; the 10 s are only the limit of a hang.
+  void commitsWithoutFinish() {
     RecorderOptions options;
     options.commit_interval = 100ms;
     SqliteRecorder recorder(path_, session_, "bob", options);
     for (int i = 0; i < 50; ++i) {
       QVERIFY(recorder.PushSample(MakeSample(i)));
     }
-    // another connection sees them without Finish(): they are committed, not just queued
     SampleRepository samples(*db_);
-    const auto start = std::chrono::steady_clock::now();
-    while (samples.CountSamples(session_) < 50 && std::chrono::steady_clock::now() - start < 2s) {
+    const auto hang = std::chrono::steady_clock::now() + 10s;
+    while (samples.CountSamples(session_) < 50 && std::chrono::steady_clock::now() < hang) {
       std::this_thread::sleep_for(5ms);
     }
-    const auto waited = std::chrono::steady_clock::now() - start;
     QCOMPARE(samples.CountSamples(session_), int64_t{50});
-    QVERIFY2(waited < 750ms,  // 100 ms plus scheduling slack on a loaded machine
-             std::to_string(waited / 1ms).c_str());
+    QCOMPARE(recorder.samples_written(), uint64_t{50});
+    QCOMPARE(SessionRepository(*db_).Get(session_).status, SessionStatus::kRunning);
     recorder.Finish(SessionStatus::kCompleted);
   }
 

@@ -333,7 +333,9 @@ class CanopenMemoryTest : public QObject {
     auto missing = rig.master.ReadSdo(9, 0x1000, 0);
     auto no_object = rig.master.ReadSdo(1, 0x2001, 0);
     auto read_only = rig.master.WriteSdo(2, 0x6041, 0, {0x0F, 0x00});
-    rig.bus.RunFor(300ms);
+    rig.bus.RunFor(190ms);  // virtual time: the 200 ms SDO timeout has not run out yet
+    QCOMPARE(missing.wait_for(0ms), std::future_status::timeout);
+    rig.bus.RunFor(110ms);
     const SdoResult t = missing.get();
     QVERIFY(t.timed_out);
     QCOMPARE(QString::fromStdString(t.message),

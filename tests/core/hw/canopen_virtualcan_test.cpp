@@ -1,6 +1,9 @@
 // The master and the simulated drives and sensors exchanging real CAN frames through
 // QCanBusDevice over Qt's virtualcan plugin (the code that opens socketcan/can0 on the clinic
 // machine), each side in its own CanBus I/O thread; this thread plays the control loop.
+// What happens is asserted here, not how fast: the protocol's times (SDO timeout, heartbeat
+// loss within 300 ms, master loss) are asserted in virtual time in canopen_memory_test, and
+// measured over virtualcan by bench/hw/can_cycle_bench. A wait's limit only ends a hang.
 
 #include <QCanBus>
 #include <QLoggingCategory>
@@ -24,9 +27,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// polls `done` from this thread every millisecond until `limit`; returns the time it took
+// polls `done` from this thread every millisecond until `limit` (a hang); returns the time it
+// took, printed by the tests
 template <class F>
-std::optional<std::chrono::milliseconds> WaitFor(F done, std::chrono::milliseconds limit) {
+std::optional<std::chrono::milliseconds> WaitFor(F done, std::chrono::milliseconds limit = 10s) {
   const auto start = Clock::now();
   while (Clock::now() - start < limit) {
     if (done()) {
@@ -141,11 +145,8 @@ class CanopenVirtualcanTest : public QObject {
     QCOMPARE(rig.master.ReadSdo(3, 0x1017, 0).get().AsUnsigned(), uint64_t(100));
     QCOMPARE(rig.master.ReadSdo(3, 0x6007, 0).get().AsSigned(), int64_t(3));
 
-    const auto start = Clock::now();
     const SdoResult timeout = rig.master.ReadSdo(9, 0x1000, 0).get();  // nobody is node 9
-    const auto took = Clock::now() - start;
     QVERIFY(timeout.timed_out && !timeout.ok);
-    QVERIFY(took >= 190ms && took < 1s);
     QVERIFY(QString::fromStdString(timeout.message).contains("0x05040000 SDO protocol timed out"));
 
     const SdoResult abort = rig.master.WriteSdo(2, 0x6060, 0, {0x03}).get();  // only CSP
@@ -162,10 +163,11 @@ class CanopenVirtualcanTest : public QObject {
     const auto period = rig.config.bus.sync_period;
     auto next = Clock::now();
     const std::array<double, kExoJointCount> a = {-0.4, -0.3, 0.5, 0.7};
-    // the actual reported now answers the target written 2 SYNC periods ago (one period to the
-    // drive, one back). This thread and the bus threads are not phase-locked and may be
-    // descheduled on a loaded machine, so the check is a bounded lag (best match within 1..8
-    // periods) plus the amplitude reached; exact tracking is canopen_memory_test's.
+    // the actual reported now answers a target written some SYNC periods ago (two when nothing
+    // is descheduled: one period to the drive, one back). This thread and the bus threads are
+    // not phase-locked, so how many is not asserted: every reported position is near one of the
+    // set-points sent so far, the amplitude is reached and the last set-point is settled on;
+    // exact tracking, period by period, is canopen_memory_test's (virtual time).
     std::vector<std::array<double, kExoJointCount>> sent;
     double worst = 0;
     std::array<double, kExoJointCount> extreme{};
@@ -186,8 +188,8 @@ class CanopenVirtualcanTest : public QObject {
         }
         if (k <= 50) continue;
         double e = 1e9;
-        for (int lag = 1; lag <= 8; ++lag) {
-          e = std::min(e, std::abs(now.drive[j].position_rad - sent[k - lag][j]));
+        for (const auto& earlier : sent) {
+          e = std::min(e, std::abs(now.drive[j].position_rad - earlier[j]));
         }
         worst = std::max(worst, e);
       }
@@ -213,22 +215,20 @@ class CanopenVirtualcanTest : public QObject {
             }
           }
           return true;
-        },
-        2s);
-    QVERIFY2(settled, "the drives did not echo and settle on the last set-point within 2 s");
+        });
+    QVERIFY2(settled, "the drives did not echo and settle on the last set-point");
     QCOMPARE(rig.master.LatestActuals().AnyFlags() & ~uint32_t(kDriveNotEnabled), 0u);
   }
 
-  void detectsDriveHeartbeatLossWithin300ms() {
+  void detectsDriveHeartbeatLoss() {
     Rig rig(ShippedConfig(), interface_);
     QVERIFY(rig.Boot());
     rig.drive(ExoJoint::kLeftKnee).InjectFault(DriveFault::kHeartbeatLoss);
-    const auto took = WaitFor(
-        [&] { return rig.master.LatestActuals().drive[3].flags & kDriveHeartbeatLost; }, 1s);
+    const auto took =
+        WaitFor([&] { return rig.master.LatestActuals().drive[3].flags & kDriveHeartbeatLost; });
     QVERIFY(took);
     qInfo("drive heartbeat loss detected %lld ms after it stopped",
           static_cast<long long>(took->count()));
-    QVERIFY2(*took <= 300ms, qPrintable(QString("%1 ms").arg(took->count())));
     Drain(rig.master, rig.events);
     QVERIFY(Contains(rig.events, "left_knee (node 4) heartbeat lost"));
     QVERIFY(rig.master.LatestActuals().drive[0].flags == 0);  // only that one
@@ -250,14 +250,11 @@ class CanopenVirtualcanTest : public QObject {
             }
           }
           return true;
-        },
-        1s);
+        });
     QVERIFY(took);
     qInfo("drives in quick stop %lld ms after the master died",
           static_cast<long long>(took->count()));
-    QVERIFY2(*took <= 300ms, qPrintable(QString("%1 ms").arg(took->count())));
-    QVERIFY(WaitFor([&] { return rig.drive(ExoJoint::kRightKnee).Status().velocity_counts_s == 0; },
-                    1s));
+    QVERIFY(WaitFor([&] { return rig.drive(ExoJoint::kRightKnee).Status().velocity_counts_s == 0; }));
     for (const auto& d : rig.nodes.drives) {
       QVERIFY(d->Status().master_lost);
       QCOMPARE(d->Status().abort_reactions, 1);
@@ -268,9 +265,9 @@ class CanopenVirtualcanTest : public QObject {
     Rig rig(ShippedConfig(), interface_);
     QVERIFY(rig.Boot());
     rig.drive(ExoJoint::kRightKnee).InjectFault(DriveFault::kEmcy);
-    QVERIFY(WaitFor([&] { return rig.master.LatestActuals().drive[2].flags & kDriveEmcy; }, 1s));
+    QVERIFY(WaitFor([&] { return rig.master.LatestActuals().drive[2].flags & kDriveEmcy; }));
     QVERIFY(WaitFor(
-        [&] { return rig.master.LatestActuals().drive[2].state == Cia402State::kFault; }, 1s));
+        [&] { return rig.master.LatestActuals().drive[2].state == Cia402State::kFault; }));
     Drain(rig.master, rig.events);
     QVERIFY2(Contains(rig.events, "right_knee (node 3) EMCY 0x2310 Continuous over-current"),
              qPrintable(rig.events.join("\n")));
@@ -280,8 +277,7 @@ class CanopenVirtualcanTest : public QObject {
         [&] {
           return rig.drive(ExoJoint::kRightKnee).Status().state == Cia402State::kOperationEnabled &&
                  rig.master.phase() == MasterPhase::kOperational;
-        },
-        2s));
+        }));
     QCOMPARE(rig.master.LatestActuals().drive[2].flags & (kDriveEmcy | kDriveFault), 0u);
   }
 
@@ -298,8 +294,7 @@ class CanopenVirtualcanTest : public QObject {
         [&] {
           const SensorActuals s = rig.master.LatestSensors();
           return s.insole[0].pressure_kpa[7] == 62.5 && s.cuff[0].force_n[0] == -120.0;
-        },
-        1s));
+        }));
     const SensorActuals s = rig.master.LatestSensors();
     QCOMPARE(s.cuff[0].status, uint8_t(kCuffOverload));
     QCOMPARE(s.cuff[0].force_n[2], 33.3);
@@ -311,8 +306,7 @@ class CanopenVirtualcanTest : public QObject {
     rig.master.RequestShutdown();
     QVERIFY(rig.master.WaitForPhase(MasterPhase::kStopped, 3s));
     QVERIFY(WaitFor(
-        [&] { return rig.drive(ExoJoint::kLeftHip).Status().nmt == NmtState::kPreOperational; },
-        500ms));
+        [&] { return rig.drive(ExoJoint::kLeftHip).Status().nmt == NmtState::kPreOperational; }));
     rig.master_bus.reset();
     std::this_thread::sleep_for(400ms);
     for (const auto& d : rig.nodes.drives) {

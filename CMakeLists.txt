@@ -30,33 +30,30 @@ find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(benchmark QUIET)
 
-# the source tree root is the include root: #include "core/sim/zmp.h"
-include_directories(${CMAKE_SOURCE_DIR})
-# resources (MJCF, reference gait, protocols) are found through this path at run time
-add_compile_definitions(EXO_RESOURCE_DIR="${CMAKE_SOURCE_DIR}/resources")
-
+# Each target declares its include directories (exo_add_library, exo_add_test): the source
+# root, as includes name their folder (#include "core/sim/zmp.h"). Which folders a target may
+# include is the dependency rule, checked by the CTest test layering_check (cmake/ExoLayering.cmake).
+# The programs find resources/ and models/ at run time through core/install/data_dirs.h.
+include(GNUInstallDirs)
 include(cmake/ExoTest.cmake)
+include(cmake/ExoLayering.cmake)
 enable_testing()
 
-# one target per folder; the order follows the dependency rule of DESIGN.md (ui/report is its
-# own target, exo_ui_report, next to the GUI's ui/)
+# one target per folder (a few folders hold two); the order follows the dependency rule
+# (CONTRIBUTING.md, docs/architecture.md). ui/ adds ui/records and ui/report itself.
 set(EXO_FOLDERS
-  core/geometry core/render core/gait core/nn core/control core/sim core/learn core/metrics core/session core/hw
-  database ui/report ui app)
+  core/install core/geometry core/render core/gait core/metrics core/nn core/control core/sim
+  core/learn core/session core/hw database ui app)
 foreach(folder IN LISTS EXO_FOLDERS)
-  if(folder STREQUAL "ui/report" AND EXISTS ${CMAKE_SOURCE_DIR}/ui/CMakeLists.txt)
-    continue()  # the GUI's ui/CMakeLists.txt adds its report subdirectory itself
-  endif()
-  if(EXISTS ${CMAKE_SOURCE_DIR}/${folder}/CMakeLists.txt)
-    add_subdirectory(${folder})
-  endif()
+  add_subdirectory(${folder})
 endforeach()
 
-# tests mirror EXO_FOLDERS; tests/ui adds tests/ui/report itself once it exists
-if(EXISTS ${CMAKE_SOURCE_DIR}/tests/ui/CMakeLists.txt)
-  list(REMOVE_ITEM EXO_FOLDERS ui/report)
-endif()
+# tests mirror EXO_FOLDERS
 add_subdirectory(tests)
 if(benchmark_FOUND)
   add_subdirectory(bench)
 endif()
+
+include(cmake/ExoInstall.cmake)
+# last: every target exists
+exo_add_layering_check()

@@ -8,6 +8,10 @@ function(exo_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE Qt6::Test ${T_LIBS})
   set_target_properties(${name} PROPERTIES AUTOMOC ON RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  # tests read the source tree's resources and models (an installed program finds its own)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE EXO_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources"
+    EXO_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   add_test(NAME ${name} COMMAND ${name})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
@@ -16,8 +20,10 @@ function(exo_add_test name)
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;EXO_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp")
 endfunction()
 
-# exo_add_library(<name> <sources...>): a core/database/ui target named exo_<name>.
+# exo_add_library(<name> <sources...>): a core/database/ui target named exo_<name>, alias
+# exo::<name>. Its include directory is the source root, passed on to whoever links it.
 function(exo_add_library name)
   add_library(exo_${name} STATIC ${ARGN})
   add_library(exo::${name} ALIAS exo_${name})
+  target_include_directories(exo_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 endfunction()

@@ -1,6 +1,5 @@
-# exo::database — the clinical record in one SQLite file (DESIGN.md "A session, as data").
-# Depends on core's header-only value types (core/metrics, core/session, core/gait) and sqlite3;
-# no Qt.
+# exo::database — the clinical record in one SQLite file (docs/architecture.md).
+# Depends on core's value types (core/metrics, core/session, core/gait) and sqlite3; no Qt.
 find_package(Threads REQUIRED)
 
 exo_add_library(database
@@ -18,9 +17,13 @@ exo_add_library(database
   sqlite_recorder.cpp
   statement.cpp
   validation.cpp)
-target_link_libraries(exo_database PUBLIC SQLite::SQLite3 Eigen3::Eigen Threads::Threads)
-# the process database of the recognizer and corrector (paper §3-§4), a file of its own
-target_sources(exo_database PRIVATE process_database.cpp)
+target_link_libraries(exo_database PUBLIC exo::metrics exo::session SQLite::SQLite3 Eigen3::Eigen
+  Threads::Threads)
+
+# exo::process_database — the process database of the recognizer and corrector (paper §3-§4),
+# a file of its own; the research side: it stores core/learn's training samples
+exo_add_library(process_database process_database.cpp)
+target_link_libraries(exo_process_database PUBLIC exo::database exo::learn)
 # where the clinic database lives when no file is named (XDG data directory)
 target_sources(exo_database PRIVATE database_location.cpp)
 # a finished session copied in whole (exobalance-cli import)

@@ -3,11 +3,8 @@
 # what runs a session is given to it through ui/session/live_session.h by app/gui.
 set(CMAKE_AUTOMOC ON)
 
-# report data + PDF rendering, owned by another folder's maintainer (optional)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
-  add_subdirectory(report)
-endif()
-
+# report data + PDF rendering (exo_ui_report), and the protocol rows shared with the CLI
+add_subdirectory(report)
 add_subdirectory(records)
 
 exo_add_library(ui
@@ -36,12 +33,7 @@ exo_add_library(ui
   settings/settings_screen.cpp
   settings/ui_settings.cpp
   trial/trial_comparison.cpp
-  trial/trial_export.cpp
   trial/trial_report_screen.cpp
   trial/trial_runs.cpp)
-target_link_libraries(exo_ui PUBLIC exo_ui_records exo::database exo::render exo::session exo::sim exo::metrics
-  Qt6::Widgets Qt6::Charts)
-if(TARGET exo_ui_report)
-  target_link_libraries(exo_ui PUBLIC exo_ui_report)
-  target_compile_definitions(exo_ui PUBLIC EXO_HAVE_UI_REPORT=1)
-endif()
+target_link_libraries(exo_ui PUBLIC exo_ui_records exo_ui_report exo::database exo::render
+  exo::session exo::sim exo::metrics Qt6::Widgets Qt6::Charts)

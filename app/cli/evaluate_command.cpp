@@ -31,6 +31,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/json_output.h"
 #include "core/control/recognizer_input.h"
+#include "core/install/data_dirs.h"
 #include "core/sim/exo_simulation.h"
 
 namespace exo::cli {
@@ -240,7 +241,7 @@ int Evaluate(const std::vector<std::string>& argv) {
   // §5.3 compliance check: 40 N at 2 s (--compliance-at) on the right thigh, from phase 0; an
   // earlier instant compares policies that do not stay up for 2 s
   app::SimulatedSessionOptions c = o;
-  c.protocol = Protocol::Load(std::string(EXO_RESOURCE_DIR) + "/protocols/compliance_check.json");
+  c.protocol = Protocol::Load(exo::ResourceDir() + "/protocols/compliance_check.json");
   c.protocol->events.at(0).at_lo_s = c.protocol->events.at(0).at_hi_s = compliance_at;
   const ComplianceTrial check = RunComplianceTrial(c, gait, 0.0, compliance_at);
   j["compliance"] = {{"initial_force_n", 40.0},

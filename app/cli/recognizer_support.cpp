@@ -6,6 +6,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "core/install/data_dirs.h"
 #include "core/nn/binary_io.h"
 
 namespace exo::cli {
@@ -13,7 +14,7 @@ namespace exo::cli {
 std::string CodeVersion() {
   // the source tree is the parent of the resources directory
   const std::string command =
-      "git -C '" + std::string(EXO_RESOURCE_DIR) + "/..' describe --always --dirty 2>/dev/null";
+      "git -C '" + exo::ResourceDir() + "/..' describe --always --dirty 2>/dev/null";
   std::string out;
   if (FILE* p = ::popen(command.c_str(), "r")) {
     char buffer[128];
@@ -37,8 +38,8 @@ std::string Hex32(uint32_t v) {
   return b;
 }
 
-std::string DefaultRecognizerDir() { return std::string(EXO_MODELS_DIR) + "/recognizer"; }
-std::string DefaultCorrectorDir() { return std::string(EXO_MODELS_DIR) + "/corrector"; }
+std::string DefaultRecognizerDir() { return exo::ModelsDir() + "/recognizer"; }
+std::string DefaultCorrectorDir() { return exo::ModelsDir() + "/corrector"; }
 
 LoadedTransitions LoadAll(const ProcessDatabase& db, uint32_t sets) {
   LoadedTransitions t;

@@ -1,12 +1,13 @@
 #include "app/cli/session_backend.h"
 
 #include "core/hw/can_backend.h"
+#include "core/install/data_dirs.h"
 #include "core/sim/exo_simulation.h"
 
 namespace exo::cli {
 namespace {
 
-std::string DefaultHwConfigPath() { return std::string(EXO_RESOURCE_DIR) + "/hw/exo_drives.json"; }
+std::string DefaultHwConfigPath() { return exo::ResourceDir() + "/hw/exo_drives.json"; }
 
 }  // namespace
 

@@ -23,6 +23,7 @@
 
 #include "app/drive_sim/hil_simulation.h"
 #include "core/hw/can_bus.h"
+#include "core/install/data_dirs.h"
 #include "core/sim/mujoco_handles.h"
 
 namespace {
@@ -82,7 +83,7 @@ exo::app::HilOptions Parse(int argc, char** argv) {
   }
   exo::app::HilOptions o;
   o.config_path =
-      a.count("config") ? a["config"] : std::string(EXO_RESOURCE_DIR) + "/hw/exo_drives.json";
+      a.count("config") ? a["config"] : exo::ResourceDir() + "/hw/exo_drives.json";
   if (a.count("can-plugin")) o.plugin = a["can-plugin"];
   if (a.count("can-interface")) o.interface = a["can-interface"];
   if (a.count("protocol")) o.protocol_path = a["protocol"];

@@ -19,6 +19,7 @@
 #include "app/gui/gui_automation.h"
 #include "app/gui/session_launcher.h"
 #include "core/gait/reference_gait.h"
+#include "core/install/data_dirs.h"
 #include "core/sim/mujoco_handles.h"
 #include "database/database.h"
 #include "ui/main_window.h"
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
   try {
     db = std::make_unique<exo::Database>(dbFile.toStdString());
     const exo::gui::SeedReport seed =
-        exo::gui::seedDemoData(*db, std::string(EXO_RESOURCE_DIR) + "/protocols", who.toStdString());
+        exo::gui::seedDemoData(*db, exo::ResourceDir() + "/protocols", who.toStdString());
     if (!seed.errors.empty()) std::fprintf(stderr, "exobalance: %s", seed.errors.c_str());
     gait = std::make_shared<const exo::ReferenceGait>(exo::ReferenceGait::LoadDeepMimic(exo::DefaultGaitPath()));
   } catch (const std::exception& e) {

@@ -6,6 +6,7 @@
 #include "app/gui/recorded_session.h"
 #include "app/wiring/controllers.h"
 #include "app/wiring/session_service.h"
+#include "core/install/data_dirs.h"
 #include "core/sim/exo_simulation.h"
 
 namespace exo::gui {
@@ -18,7 +19,7 @@ GuiSessionLauncher::GuiSessionLauncher(std::string db_file, std::shared_ptr<cons
       view_model_(LoadModel(DefaultModelPath())) {}
 
 std::string GuiSessionLauncher::DefaultHwConfigPath() {
-  return std::string(EXO_RESOURCE_DIR) + "/hw/exo_drives.json";
+  return exo::ResourceDir() + "/hw/exo_drives.json";
 }
 
 std::vector<std::string> GuiSessionLauncher::controllerNames() const { return app::ControllerNames(); }

@@ -2,8 +2,7 @@
 add_library(exo_app_wiring STATIC controllers.cpp simulated_session.cpp frame_writer.cpp
   training_plot.cpp)
 target_link_libraries(exo_app_wiring PUBLIC exo::session exo::sim exo::control exo::render exo::metrics
-  exo::learn Qt6::Gui)
-target_compile_definitions(exo_app_wiring PUBLIC EXO_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
+  exo::learn exo::install Qt6::Gui)
 
 # The one session service of the CLI and the GUI (plan, record, run, store, finish): needs the
 # database and the CAN drives, so it is a library of its own above exo_app_wiring.

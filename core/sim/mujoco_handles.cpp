@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "core/install/data_dirs.h"
+
 namespace exo {
 
 MjModelPtr LoadModel(const std::string& path) {
@@ -44,12 +46,12 @@ MjDataPtr MakeData(const mjModel* m) {
   return MjDataPtr(d);
 }
 
-std::string DefaultModelPath() { return std::string(EXO_RESOURCE_DIR) + "/model/exo_human.xml"; }
+std::string DefaultModelPath() { return ResourceDir() + "/model/exo_human.xml"; }
 std::string DefaultLearnedGaitPath() {
-  return std::string(EXO_RESOURCE_DIR) + "/gait/learned_exo_gait.json";
+  return ResourceDir() + "/gait/learned_exo_gait.json";
 }
 std::string DefaultGaitPath() {
-  return std::string(EXO_RESOURCE_DIR) + "/gait/humanoid3d_walk.txt";
+  return ResourceDir() + "/gait/humanoid3d_walk.txt";
 }
 
 }  // namespace exo

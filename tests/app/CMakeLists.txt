@@ -5,8 +5,7 @@ target_compile_definitions(cli_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cl
 add_dependencies(cli_test exobalance-cli)
 # dataset collect -> recognizer -> corrector commands against a real process database
 exo_add_test(recognizer_pipeline_test SOURCES recognizer_pipeline_test.cpp LIBS Qt6::Core LABELS app TIMEOUT 180)
-target_compile_definitions(recognizer_pipeline_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>"
-  EXO_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
+target_compile_definitions(recognizer_pipeline_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>")
 add_dependencies(recognizer_pipeline_test exobalance-cli)
 # the clinical-record commands (patient, protocol, session, report, export) against real files
 exo_add_test(session_cli_test SOURCES session_cli_test.cpp LIBS exo::database LABELS app TIMEOUT 300)

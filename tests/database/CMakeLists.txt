@@ -17,7 +17,7 @@ exo_add_test(recorder_crash_test SOURCES recorder_crash_test.cpp LIBS exo::datab
 target_compile_definitions(recorder_crash_test PRIVATE
   EXO_DB_RECORD_HELPER="$<TARGET_FILE:database_record_helper>")
 add_dependencies(recorder_crash_test database_record_helper)
-exo_add_test(dataset_sink_test SOURCES dataset_sink_test.cpp LIBS exo::database LABELS database
+exo_add_test(dataset_sink_test SOURCES dataset_sink_test.cpp LIBS exo::process_database LABELS database
   TIMEOUT 60)
 exo_add_test(support_measure_migration_test SOURCES support_measure_migration_test.cpp
   LIBS exo::database LABELS database TIMEOUT 60)

@@ -1,25 +1,19 @@
 #include "ui/trial/trial_comparison.h"
 
 #include <QCoreApplication>
-#include <QDateTime>
 #include <QFile>
+#include <cmath>
 #include <stdexcept>
 
+#include "core/gait/joints.h"
 #include "database/audit_log.h"
 #include "database/database.h"
 #include "ui/common/background_task.h"
 #include "ui/common/session_summary.h"
-#include "ui/trial/trial_export.h"
-
-#ifdef EXO_HAVE_UI_REPORT
-#include <cmath>
-
-#include "core/gait/joints.h"
 #include "ui/report/report_csv.h"
 #include "ui/report/report_pdf.h"
 #include "ui/report/trial_comparison.h"
 #include "ui/report/trial_loader.h"
-#endif
 
 namespace exo::ui {
 namespace {
@@ -28,12 +22,16 @@ QString tr(const char* text, const char* disambiguation = nullptr, int n = -1) {
 }
 }  // namespace
 
+QString formatStat(double mean, double sd, int n, int decimals) {
+  if (n <= 0 || !std::isfinite(mean)) return QStringLiteral("–");
+  if (n == 1 || !std::isfinite(sd)) return QStringLiteral("%1 (%2)").arg(mean, 0, 'f', decimals).arg(n);
+  return QStringLiteral("%1 ± %2 (%3)").arg(mean, 0, 'f', decimals).arg(sd, 0, 'f', decimals).arg(n);
+}
+
 struct TrialReport::Impl {
-  std::vector<SessionSummary> sessions;  // stored metrics (always read: the session list)
-#ifdef EXO_HAVE_UI_REPORT
+  std::vector<SessionSummary> sessions;  // stored metrics (the session list)
   report::TrialComparison comparison;
   report::ReportInfo info;
-#endif
 };
 
 TrialReport::~TrialReport() = default;
@@ -56,7 +54,6 @@ std::shared_ptr<const TrialReport> TrialReport::build(const std::string& db_file
     r->impl_->sessions.push_back(loadSessionSummary(db, ids[i]));
     control.setProgress(0.2 * static_cast<double>(i + 1) / static_cast<double>(ids.size()));
   }
-#ifdef EXO_HAVE_UI_REPORT
   control.setText(tr("Reading the samples…"));
   std::vector<report::TrialInput> trials = report::loadTrials(db, ids);
   if (control.cancelled()) return nullptr;
@@ -65,20 +62,10 @@ std::shared_ptr<const TrialReport> TrialReport::build(const std::string& db_file
   r->impl_->comparison = report::compareTrials(std::move(trials), MetricsOptions{});
   r->impl_->info.database = db.file_name();
   r->impl_->info.generated_at = UtcTimestamp();
-#endif
   control.setProgress(1);
   return r;
 }
 
-bool TrialReport::usesFullReport() const {
-#ifdef EXO_HAVE_UI_REPORT
-  return true;
-#else
-  return false;
-#endif
-}
-
-#ifdef EXO_HAVE_UI_REPORT
 namespace {
 
 ComparisonTable tableFromReport(const report::TrialComparison& c, AngleUnit unit) {
@@ -147,33 +134,17 @@ ComparisonTable tableFromReport(const report::TrialComparison& c, AngleUnit unit
 }
 
 }  // namespace
-#endif
 
 ComparisonTable TrialReport::table(AngleUnit unit) const {
-#ifdef EXO_HAVE_UI_REPORT
   return tableFromReport(impl_->comparison, unit);
-#else
-  return tableFromStoredMetrics(impl_->sessions, unit);
-#endif
 }
 
 void TrialReport::writePdf(const QString& path, AngleUnit unit) const {
-#ifdef EXO_HAVE_UI_REPORT
   (void)unit;
   report::writeComparisonPdf(impl_->comparison, impl_->info, path);
-#else
-  QStringList sources;
-  sources << tr("Database: %1").arg(QString::fromStdString(db_file_));
-  sources << tr("Generated: %1").arg(QDateTime::currentDateTime().toString(Qt::ISODate));
-  QStringList ids;
-  for (int64_t id : ids_) ids << QString::number(id);
-  sources << tr("Sessions: %1").arg(ids.join(QStringLiteral(", ")));
-  writeTablePdf(table(unit), tr("ExoBalance trial report"), sources, path);
-#endif
 }
 
 void TrialReport::writeCsv(const QString& path, AngleUnit unit) const {
-#ifdef EXO_HAVE_UI_REPORT
   (void)unit;
   const std::string text = report::comparisonCsv(impl_->comparison, impl_->info);
   QFile file(path);
@@ -181,9 +152,6 @@ void TrialReport::writeCsv(const QString& path, AngleUnit unit) const {
       file.write(text.data(), static_cast<qint64>(text.size())) != static_cast<qint64>(text.size())) {
     throw std::runtime_error(tr("cannot write %1: %2").arg(path, file.errorString()).toStdString());
   }
-#else
-  writeTableCsv(table(unit), path);
-#endif
 }
 
 }  // namespace exo::ui

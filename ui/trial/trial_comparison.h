@@ -49,8 +49,6 @@ class TrialReport {
   void writePdf(const QString& path, AngleUnit unit) const;
   /// Writes the CSV table to `path`. Throws std::runtime_error naming the file.
   void writeCsv(const QString& path, AngleUnit unit) const;
-  /// True when the full report (exo::report) is used.
-  bool usesFullReport() const;
   /// Sessions compared.
   const std::vector<int64_t>& sessionIds() const { return ids_; }
 

@@ -67,6 +67,7 @@
 #include <limits>
 
 #include "core/control/robot_state.h"
+#include "core/metrics/clinical_limits.h"
 #include "core/gait/reference_gait.h"
 
 namespace exo {
@@ -95,11 +96,6 @@ inline constexpr double kThighCentreRadiusM = 0.24;
 inline constexpr double kShankCentreRadiusM = 0.19;
 /// Strap stiffness k of §5.2 / DESIGN.md "Interaction force", N/m.
 inline constexpr double kStrapStiffnessNPerM = 4000;
-/// Wearer limits of §2.2 and the safety threshold of §6 (DESIGN.md), N.
-inline constexpr double kFMaxHipN = 300;
-inline constexpr double kFMaxKneeN = 65;
-inline constexpr double kFMinN = 10;
-inline constexpr double kForceSafetyThresholdN = 180;
 
 /// What the cuffs feel of the wearer's own hip and knee torque (WearerMuscles,
 /// core/sim/exo_simulation.h), N: the torque of each shared joint over its strap's lever (thigh

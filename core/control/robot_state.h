@@ -8,6 +8,7 @@
 
 #include "core/geometry/convex_polygon.h"
 #include "core/gait/joints.h"
+#include "core/metrics/clinical_limits.h"
 #include "core/metrics/sample.h"
 
 namespace exo {
@@ -39,7 +40,7 @@ struct RobotState {
                                                    ///< core/control/balance_flag.h)
   Eigen::Vector3d force_local = Eigen::Vector3d::Zero();  ///< interaction force, joint frame, N
   double force_n = 0;                              ///< |F|, the paper's f_x
-  double force_f_max = 300;                        ///< f_max of the loaded segment, N
+  double force_f_max = kFMaxHipN;                       ///< f_max of the loaded segment, N
   ForceLeg force_leg = ForceLeg::kNone;
   bool perturbed = false;                          ///< a push or interaction force acted in the last tick
   bool fallen = false;                             ///< DESIGN.md "Fall"

@@ -40,7 +40,7 @@ struct SafetyLimits {
   std::array<JointSafetyLimits, kExoJointCount> joints = {{
       {-2.0, 0.55, 8.0, 0.1}, {-2.0, 0.55, 8.0, 0.1},  // hips (flexion is negative)
       {0.0, 2.3, 8.0, 0.15}, {0.0, 2.3, 8.0, 0.15}}};  // knees
-  double force_threshold_n = 180;       ///< interaction-force safety threshold: warn above, N
+  double force_threshold_n = kForceSafetyThresholdN;       ///< interaction-force safety threshold: warn above, N
   /// interaction force above which the exo holds, N: the hip's f_max with 10 N for sensor
   /// noise (the simulated strap saturates at f_max, which rounding can put a hair above)
   double force_hold_n = kFMaxHipN + 10;

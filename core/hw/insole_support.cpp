@@ -92,7 +92,7 @@ CuffInteraction EstimateCuffInteraction(const SensorActuals& readings, double ac
   out.magnitude = best_magnitude;
   const auto leg = static_cast<ForceLeg>(best);
   const bool shank = leg == ForceLeg::kRightShank || leg == ForceLeg::kLeftShank;
-  out.f_max = shank ? kFMaxShankN : kFMaxThighN;
+  out.f_max = shank ? kFMaxKneeN : kFMaxHipN;
   out.leg = best_magnitude >= active_force_n ? leg : ForceLeg::kNone;
   return out;
 }

@@ -21,6 +21,7 @@
 #include "core/geometry/sole_support.h"
 #include "core/hw/canopen_master.h"
 #include "core/hw/drive_config.h"
+#include "core/metrics/clinical_limits.h"
 #include "core/metrics/sample.h"
 
 namespace exo::hw {
@@ -69,9 +70,6 @@ InsoleSupport EstimateInsoleSupport(const InsoleLayout& layout, const SensorActu
                                     const std::array<Eigen::Vector2d, 2>& heel_xy,
                                     double load_threshold_kpa);
 
-/// f_max of the paper's r_s (§2.2, DESIGN.md "Interaction force"): thigh (hip) and shank (knee).
-inline constexpr double kFMaxThighN = 300;
-inline constexpr double kFMaxShankN = 65;
 /// Largest force a cuff frame can carry (i16 × 0.1 N); an overloaded cuff reports at least this.
 inline constexpr double kCuffFullScaleN = 3276.7;
 
@@ -79,7 +77,7 @@ inline constexpr double kCuffFullScaleN = 3276.7;
 struct CuffInteraction {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< segment joint frame, N
   double magnitude = 0;                             ///< |F|, the paper's f_x, N
-  double f_max = kFMaxThighN;
+  double f_max = kFMaxHipN;
   ForceLeg leg = ForceLeg::kNone;  ///< most loaded cuff when |F| >= the activity threshold
   bool overload = false;           ///< a cuff reported overload (magnitude >= full scale)
   int faulty = 0;                  ///< cuffs reporting a sensor fault (left out)

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "core/gait/joints.h"
+#include "core/metrics/clinical_limits.h"
 #include "core/geometry/sole_support.h"
 #include "ui/report/plot_painter.h"
 
@@ -402,7 +403,9 @@ void ForcePage(QPainter& p, Page& pg, const TrialComparison& c) {
   aligned.x_label =
       QCoreApplication::translate("ReportPdf", "time since the perturbation started, s");
   whole.y_label = aligned.y_label = QCoreApplication::translate("ReportPdf", "|F|, N");
-  const PlotLine safety{180, QCoreApplication::translate("ReportPdf", "safety threshold 180 N"),
+  const PlotLine safety{kForceSafetyThresholdN,
+                        QCoreApplication::translate("ReportPdf", "safety threshold %1 N")
+                            .arg(kForceSafetyThresholdN),
                         QColor(200, 0, 0), Qt::DashLine};
   const PlotLine fmin{
       c.options.force.threshold_n,

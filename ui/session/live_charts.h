@@ -7,6 +7,7 @@
 #include <cstddef>
 
 #include "core/gait/joints.h"
+#include "core/metrics/clinical_limits.h"
 #include "core/metrics/sample.h"
 #include "ui/common/units.h"
 
@@ -42,7 +43,7 @@ class LiveCharts : public QWidget {
 
   std::array<Plot, kExoJointCount> joints_;
   Plot force_;
-  double threshold_n_ = 180;
+  double threshold_n_ = kForceSafetyThresholdN;
   AngleUnit unit_ = AngleUnit::kDegrees;
 };
 

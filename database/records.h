@@ -91,10 +91,10 @@ struct SessionParams {
   double walking_speed_mps = 0.5;      ///< treadmill / target walking speed, m/s
   double body_weight_support_pct = 0;  ///< body-weight support, % of body weight
   double friction = 1.0;               ///< ground friction coefficient (sliding), -
-  double f_max_hip_n = kFMaxHipN;           ///< interaction-force limit at the hip, N (DESIGN.md)
-  double f_max_knee_n = kFMaxKneeN;           ///< interaction-force limit at the knee, N
-  double f_min_n = kFMinN;                ///< force below which r_s = 1, N
-  double safety_threshold_n = kForceSafetyThresholdN;    ///< safety supervisor threshold, N
+  double f_max_hip_n = kFMaxHipN;     ///< interaction-force limit at the hip, N (§2.2)
+  double f_max_knee_n = kFMaxKneeN;   ///< interaction-force limit at the knee, N
+  double f_min_n = kFMinN;            ///< force below which r_s = 1, N
+  double safety_threshold_n = kForceSafetyThresholdN;  ///< safety supervisor threshold, N
   uint64_t seed = 0;                   ///< random seed of the session
 };
 

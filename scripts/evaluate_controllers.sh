@@ -6,7 +6,7 @@
 #
 #   scripts/evaluate_controllers.sh [OUT_DIR]      (default runs/evaluate_controllers)
 # Environment: EXO_LAB (default build/bin/exobalance-lab, else build/bin/exobalance-cli),
-# EPISODES_PROTOCOL (default 200).
+# EPISODES_PROTOCOL (default 200), CONTROLLERS (default "position admittance bdmg optimal").
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 OUT=${1:-$ROOT/runs/evaluate_controllers}
@@ -18,7 +18,8 @@ if [[ -z "$LAB" ]]; then
   done
 fi
 N=${EPISODES_PROTOCOL:-200}
-for c in position admittance bdmg optimal; do
+read -r -a CONTROLLERS <<< "${CONTROLLERS:-position admittance bdmg optimal}"
+for c in "${CONTROLLERS[@]}"; do
   "$LAB" evaluate --controller "$c" --episodes 20 --seconds 20 --seed 7 --compliance-phases 1 --json \
     > "$OUT/flat_$c.json"
   for e in experiment1 experiment2; do
@@ -26,12 +27,12 @@ for c in position admittance bdmg optimal; do
       --seconds 10 --seed 7 --compliance-phases 1 --json > "$OUT/${e}_$c.json"
   done
 done
-python3 - "$OUT" <<'PY'
+python3 - "$OUT" "${CONTROLLERS[@]}" <<'PY'
 import json, sys, os
 out = sys.argv[1]
 print(f"{'controller':<11} {'flat falls':>10} {'CoP 100%':>9} {'b0 walk':>8} {'b0 falls':>9} "
       f"{'Exp1 falls':>10} {'Exp2 falls':>10} {'Exp2 peak med/p90/max N':>24} {'Exp2 >205 N':>11}")
-for c in ["position", "admittance", "bdmg", "optimal"]:
+for c in sys.argv[2:]:
     f = json.load(open(os.path.join(out, f"flat_{c}.json")))
     e1 = json.load(open(os.path.join(out, f"experiment1_{c}.json")))
     e2 = json.load(open(os.path.join(out, f"experiment2_{c}.json")))

@@ -6,8 +6,8 @@
 // Labels (core/control/recognizer_input.h): balance class 0 = imbalance at the next step
 // (g = 0, the abnormal class), class 1 = balanced. Compliance: regression of f_{t+1} in units
 // of kComplianceOutputScaleN with the absolute loss on f/100 N, i.e. the conditional median
-// (Table 5's "cross-entropy" cannot apply to a one-output regression; the squared loss, used
-// before session 12, predicted the mean and lost to persistence: see
+// (Table 5's "cross-entropy" cannot apply to a one-output regression; the squared loss
+// predicted the mean and lost to persistence: see
 // docs/decisions/recognizer-persistence.md); abnormal = AtOrAboveTolerance(f, segment).
 
 #include <Eigen/Core>

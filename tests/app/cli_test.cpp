@@ -210,14 +210,14 @@ class CliTest : public QObject {
     for (const char* k : {"fall_rate", "mean_distance_m", "mean_speed_mps", "gait_cycles_mean"}) {
       QVERIFY2(IsNumber(j[k]), k);
     }
-    QVERIFY(j["fall_rate"].toDouble() >= 0 && j["fall_rate"].toDouble() <= 1);
+    QCOMPARE(j["fall_rate"].toDouble(), 0.0);
     // each episode says how it ended; a safety stop is counted apart from the falls
     const QJsonArray episodes = j["per_episode"].toArray();
     QCOMPARE(episodes.size(), 2);
     int fallen = 0, stopped = 0;
     for (const QJsonValue& e : episodes) {
       const QString outcome = e.toObject()["outcome"].toString();
-      QVERIFY2(outcome == "completed" || outcome == "fallen" || outcome == "fault", qPrintable(outcome));
+      QCOMPARE(outcome, QString("completed"));  // seeded: both episodes walk their 2 s
       fallen += outcome == "fallen";
       stopped += outcome == "fault";
     }

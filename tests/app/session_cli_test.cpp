@@ -108,10 +108,10 @@ class SessionCliTest : public QObject {
     const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
     const qint64 id = j.value("session_id").toInteger();
     QVERIFY(id > 0);
-    // a fall is its own status: never 'completed'
-    const bool fell = j.value("outcome").toString() == "fallen";
-    QVERIFY2(fell || j.value("outcome").toString() == "completed", qPrintable(r.out));
-    QCOMPARE(j.value("status").toString(), QString(fell ? "fell" : "completed"));
+    // seeded: the same run every time, and this one falls at 1.38 s; a fall is its own status,
+    // never 'completed'
+    QCOMPARE(j.value("outcome").toString(), QString("fallen"));
+    QCOMPARE(j.value("status").toString(), QString("fell"));
     const QJsonObject metrics = j.value("metrics").toObject();
     QVERIFY(metrics.contains("support_pct_100"));
     QCOMPARE(metrics.value("support_pct_100").toObject().value("unit").toString(), QString("%"));
@@ -124,7 +124,7 @@ class SessionCliTest : public QObject {
 
     exo::Database db(db_.toStdString());
     const exo::SessionRecord s = exo::SessionRepository(db).Get(id);
-    QCOMPARE(s.status, fell ? exo::SessionStatus::kFell : exo::SessionStatus::kCompleted);
+    QCOMPARE(s.status, exo::SessionStatus::kFell);
     QCOMPARE(s.params.controller, std::string("admittance"));
     QCOMPARE(s.params.seed, uint64_t{7});
     QCOMPARE(*s.params.duration_s, 1.5);
@@ -152,7 +152,7 @@ class SessionCliTest : public QObject {
     const Result show = MustRun({"session", "show", "--db", db_, "--id", QString::number(id), "--json"});
     QCOMPARE(show.code, 0);
     const QJsonObject sj = QJsonDocument::fromJson(show.out.toUtf8()).object();
-    QCOMPARE(sj.value("status").toString(), QString(fell ? "fell" : "completed"));
+    QCOMPARE(sj.value("status").toString(), QString("fell"));
     QCOMPARE(sj.value("samples").toInteger(), qint64(n));
     QCOMPARE(sj.value("protocol").toObject().value("name").toString(), QString("Test 1"));
     const Result list = MustRun({"session", "list", "--db", db_, "--patient", "P001", "--json"});

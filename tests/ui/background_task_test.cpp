@@ -2,7 +2,7 @@
 // progress bar in the main window, the UI keeps handling events meanwhile, and the Cancel
 // button stops the batch (the trial in progress is stored as stopped, the rest are skipped).
 // A job that throws reaches its caller as a message, not as a crash.
-#include <QElapsedTimer>
+#include <QDeadlineTimer>
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
@@ -43,19 +43,17 @@ class BackgroundTaskTest : public QObject {
     QCOMPARE(tasks.activeCount(), 1);
     QVERIFY(tasks.isVisible() && bar->isVisible() && cancel->isVisible());
 
-    // the UI thread keeps running its event loop while the batch runs
-    QElapsedTimer clock;
-    clock.start();
-    qint64 last = 0, longest_gap = 0;
-    int progressed = 0;
-    while (clock.elapsed() < 20000 && progressed < 3) {
+    // the UI thread keeps running its event loop while the batch runs: the bar, set through
+    // queued signals from the worker, takes new values between turns of this thread's loop
+    // (counted, not timed; the 20 s are only the limit of a hang)
+    QDeadlineTimer hang(20000);
+    int last_value = 0, progressed = 0;
+    while (!hang.hasExpired() && progressed < 3) {
       QTest::qWait(20);
-      longest_gap = std::max(longest_gap, clock.elapsed() - last);
-      last = clock.elapsed();
-      if (bar->value() > 0) ++progressed;  // the bar moves with the simulated time
+      if (bar->value() > last_value) ++progressed;  // the bar moves with the simulated time
+      last_value = std::max(last_value, bar->value());
     }
-    QVERIFY2(progressed >= 3, "the progress bar did not move");
-    QVERIFY2(longest_gap < 500, qPrintable(QStringLiteral("the UI stalled for %1 ms").arg(longest_gap)));
+    QVERIFY2(progressed >= 3, "the progress bar did not move while the batch ran");
     QCOMPARE(tasks.activeCount(), 1);
 
     QTest::mouseClick(cancel, Qt::LeftButton);

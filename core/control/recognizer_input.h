@@ -40,11 +40,10 @@
 //                     (v3) |F| 1, exo_qd 4, StrapForceAhead(kStrapForceAheadS) 1 | X 4
 //   corrector  (62) = balance M_B 39 | compliance M_S 15 | X 4 | Y 4       (as in v2)
 // Decision (v3; docs/decisions/recognizer-persistence.md): the v2 compliance network lost to
-// persistence (next label = this label) on held-out data. Its loss was the main cause
-// (core/learn/recognizer_training.h); besides, it saw the force and the segments' positions but
-// not how they move, so it could not tell a force about to cross the tolerance or to end (the
-// leg reaching the wearer's aim) from one that stays. v3 adds the motion: the joint
-// velocities, |F| itself, and §5.2's strap law carried one control step ahead at them. The balance and corrector vectors did not change, so their v2 files
+// persistence (next label = this label) on held-out data; its loss was the cause
+// (core/learn/recognizer_training.h). It also saw the force and the segments' positions but not
+// how they move. v3 adds the motion: the joint velocities, |F| itself, and §5.2's strap law
+// carried one control step ahead at them; they make the predicted force better, not the flags. The balance and corrector vectors did not change, so their v2 files
 // still load (kBalanceSpecSince, kCorrectorSpecSince); a v2 compliance file is refused.
 // X is last in the balance and compliance vectors (kBalanceCommandOffset,
 // kComplianceCommandOffset): the PSO rewrites only those four rows per particle.

@@ -10,8 +10,10 @@ target_sources(exo_cli_commands PRIVATE clinic_support.cpp patient_command.cpp p
 target_link_libraries(exo_cli_commands PUBLIC exo::database exo_ui_report exo_ui_records)
 target_sources(exo_cli_commands PRIVATE dataset_command.cpp recognizer_command.cpp
   corrector_command.cpp recognizer_support.cpp)
-target_link_libraries(exo_cli_commands PUBLIC exo::hw exo_session_service
-  exo::process_database)
+target_link_libraries(exo_cli_commands PUBLIC exo::hw exo::process_database)
 
 add_executable(exobalance-cli main.cpp)
 target_link_libraries(exobalance-cli PRIVATE exo_cli_commands)
+add_executable(exobalance-lab lab_main.cpp)
+target_link_libraries(exobalance-lab PRIVATE exo_cli_commands)
+target_link_libraries(exo_cli_commands PUBLIC exo_session_service)

@@ -31,8 +31,14 @@ std::unique_ptr<Database> OpenDatabase(const Args& args, bool may_create) {
   std::error_code ec;
   const bool exists = std::filesystem::exists(*path, ec);
   if (!exists && !may_create) {
-    throw UsageError("database file '" + *path +
-                     "' does not exist (create it with 'patient add' or 'protocol import')");
+    bool is_default = false;
+    try {
+      is_default = *path == DefaultDatabasePath();
+    } catch (const DatabaseError&) {
+    }
+    throw UsageError((is_default ? "no --db FILE given, and the default database '"
+                                 : "database file '") +
+                     *path + "' does not exist (create it with 'patient add' or 'protocol import')");
   }
   if (exists && std::filesystem::is_directory(*path, ec)) {
     throw UsageError("database '" + *path + "' is a directory, not a file");

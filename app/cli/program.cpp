@@ -16,9 +16,6 @@
 namespace exo::cli {
 namespace {
 
-// until exobalance-lab exists, exobalance-cli also runs the lab's commands
-constexpr bool kLabInClinic = true;
-
 const std::map<std::string, CommandHandler, std::less<>>& Handlers() {
   static const std::map<std::string, CommandHandler, std::less<>> handlers = {
       {"patient", PatientCommand},   {"protocol", ProtocolCommand},
@@ -50,14 +47,13 @@ int Dispatch(Program program, std::vector<std::string> args) {
   args.erase(args.begin());
   if (command == "help" || command == "--help") {
     std::cout << Usage(program);
-    if (kLabInClinic && program == Program::kClinic) std::cout << Usage(Program::kLab);
     return 0;
   }
   Program owner = program;
   if (!FindProgram(command, &owner) || !Handlers().count(command)) {
     throw UsageError("unknown command '" + command + "'\n" + Usage(program));
   }
-  if (owner != program && !(kLabInClinic && program == Program::kClinic)) {
+  if (owner != program) {
     throw UsageError("'" + command + "' is a command of " + std::string(ProgramName(owner)) +
                      ": run '" + std::string(ProgramName(owner)) + " " + command + "'");
   }

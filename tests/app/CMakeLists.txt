@@ -1,12 +1,13 @@
 set(CMAKE_AUTOMOC ON)  # QtTest classes are declared in the .cpp (#include "<name>.moc")
-# runs the built CLI as a user does; its path comes from the target
+# runs the built programs as a user does; their paths come from the targets
 exo_add_test(cli_test SOURCES cli_test.cpp LIBS Qt6::Core LABELS app TIMEOUT 180)
-target_compile_definitions(cli_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>")
-add_dependencies(cli_test exobalance-cli)
+target_compile_definitions(cli_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>"
+  EXO_LAB="$<TARGET_FILE:exobalance-lab>")
+add_dependencies(cli_test exobalance-cli exobalance-lab)
 # dataset collect -> recognizer -> corrector commands against a real process database
 exo_add_test(recognizer_pipeline_test SOURCES recognizer_pipeline_test.cpp LIBS Qt6::Core LABELS app TIMEOUT 180)
-target_compile_definitions(recognizer_pipeline_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>")
-add_dependencies(recognizer_pipeline_test exobalance-cli)
+target_compile_definitions(recognizer_pipeline_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-lab>")
+add_dependencies(recognizer_pipeline_test exobalance-lab)
 # the clinical-record commands (patient, protocol, session, report, export) against real files
 exo_add_test(session_cli_test SOURCES session_cli_test.cpp LIBS exo::database LABELS app TIMEOUT 300)
 target_compile_definitions(session_cli_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>")

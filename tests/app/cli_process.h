@@ -1,6 +1,7 @@
 #pragma once
-// Running exobalance-cli as a user does (QProcess), for the tests of tests/app: the exit code and
-// both output streams, and a scratch folder under the test tree (CTest sets EXO_TEST_TMP).
+// Running exobalance-cli and exobalance-lab as a user does (QProcess), for the tests of
+// tests/app: the exit code and both output streams, and a scratch folder under the test tree
+// (CTest sets EXO_TEST_TMP).
 
 #include <QDir>
 #include <QProcess>
@@ -16,10 +17,11 @@ struct CliResult {
   QString out, err;
 };
 
-/// Runs EXO_CLI with `args`, stdin at EOF (nothing may wait for input), waits up to `timeout_ms`.
-inline CliResult Cli(const QStringList& args, int timeout_ms = 120000) {
+/// Runs `program` with `args`, stdin at EOF (nothing may wait for input), waits up to
+/// `timeout_ms`.
+inline CliResult RunProgram(const QString& program, const QStringList& args, int timeout_ms = 120000) {
   QProcess p;
-  p.start(QStringLiteral(EXO_CLI), args);
+  p.start(program, args);
   if (!p.waitForStarted(10000)) return {-2, {}, "did not start: " + p.errorString()};
   p.closeWriteChannel();
   if (!p.waitForFinished(timeout_ms)) {
@@ -33,6 +35,18 @@ inline CliResult Cli(const QStringList& args, int timeout_ms = 120000) {
   r.err = QString::fromUtf8(p.readAllStandardError());
   return r;
 }
+
+/// Runs EXO_CLI (exobalance-cli, the clinic's program) with `args`.
+inline CliResult Cli(const QStringList& args, int timeout_ms = 120000) {
+  return RunProgram(QStringLiteral(EXO_CLI), args, timeout_ms);
+}
+
+#ifdef EXO_LAB
+/// Runs EXO_LAB (exobalance-lab, the research commands) with `args`.
+inline CliResult Lab(const QStringList& args, int timeout_ms = 120000) {
+  return RunProgram(QStringLiteral(EXO_LAB), args, timeout_ms);
+}
+#endif
 
 /// The exit code and the start of both streams, for a failure message.
 inline QString Describe(const CliResult& r) {

@@ -1,5 +1,6 @@
-// exobalance-cli simulate as a user runs it (QProcess): usage errors exit 2 and name what is
-// wrong, a valid run prints the JSON contract (app/cli/json_output.h), --frames writes PNGs.
+// exobalance-cli simulate and exobalance-lab evaluate, train, reference-dynamics as a user runs
+// them (QProcess): usage errors exit 2 and name what is wrong, each program refuses the other's
+// commands, a valid run prints the JSON contract (app/cli/json_output.h), --frames writes PNGs.
 #include <QDir>
 #include <QFile>
 #include <QJsonArray>
@@ -20,6 +21,13 @@ namespace {
 using Result = exo::test::CliResult;
 using exo::test::Cli;
 using exo::test::Describe;
+using exo::test::Lab;
+
+// the research commands are exobalance-lab's (issue 21 §1)
+bool IsLabCommand(const QStringList& args) {
+  return !args.isEmpty() && (args[0] == "evaluate" || args[0] == "train" ||
+                             args[0] == "reference-dynamics");
+}
 
 QString ScratchTemplate() { return exo::test::ScratchTemplate(QStringLiteral("cli-test")); }
 
@@ -85,8 +93,9 @@ class CliTest : public QObject {
                                   << QStringList{"/nonexistent/clip.txt"};
     QTest::newRow("invalid clip") << QStringList{"reference-dynamics", "--clip", broken_json}
                                   << QStringList{broken_json};
-    QTest::newRow("balance shaping negative") << QStringList{"train", "--stage", "4", "--balance-shaping", "-1"}
-                                              << QStringList{"--balance-shaping", "-1"};
+    QTest::newRow("an experiment's option that was removed (issue 21 §2)")
+        << QStringList{"train", "--stage", "4", "--balance-shaping", "1"}
+        << QStringList{"unknown option '--balance-shaping'", "usage: exobalance-lab train"};
     QTest::newRow("friction-low below the range")
         << QStringList{"train", "--stage", "4", "--friction-low", "0.01"} << QStringList{"--friction-low"};
     QTest::newRow("yield shaping below 1 N")
@@ -94,17 +103,28 @@ class CliTest : public QObject {
     QTest::newRow("negative speed limit")
         << QStringList{"train", "--stage", "4", "--speed-limit", "-1"} << QStringList{"--speed-limit"};
     QTest::newRow("unknown command") << QStringList{"fly"} << QStringList{"fly"};
+    QTest::newRow("a lab command in the clinic's program")
+        << QStringList{"dataset", "summary", "--db", "x.db"} << QStringList{"exobalance-lab dataset"};
     QTest::newRow("no command") << QStringList{} << QStringList{"usage"};
   }
   void usageErrorsExitTwo() {
     QFETCH(QStringList, args);
     QFETCH(QStringList, mentions);
-    const Result r = Cli(args);
+    const Result r = IsLabCommand(args) ? Lab(args) : Cli(args);
     QVERIFY2(r.code == 2, qPrintable(Describe(r)));
     QVERIFY2(r.out.trimmed().isEmpty(), qPrintable(Describe(r)));  // errors go to stderr
     for (const QString& m : mentions) {
       QVERIFY2(r.err.contains(m), qPrintable(QString("stderr does not name '%1'\n%2").arg(m, Describe(r))));
     }
+  }
+
+  void theLabRefusesTheClinicsCommands() {
+    const Result r = Lab({"export", "--session", "1"});
+    QVERIFY2(r.code == 2, qPrintable(Describe(r)));
+    QVERIFY2(r.err.contains("exobalance-cli export"), qPrintable(Describe(r)));
+    const Result help = Lab({"help"});
+    QCOMPARE(help.code, 0);
+    QVERIFY2(help.out.contains("  train --stage N") && !help.out.contains("  export "), qPrintable(help.out));
   }
 
   void simulatePrintsTheJsonContract() {
@@ -177,7 +197,7 @@ class CliTest : public QObject {
   // evaluate under a protocol: every episode is perturbed, and the peaks are summarised
   void evaluateUnderAProtocolSummarisesThePeakForces() {
     const QString protocol = QString(EXO_RESOURCE_DIR) + "/protocols/experiment1.json";
-    const Result r = Cli({"evaluate", "--controller", "position", "--episodes", "3", "--seconds", "1.5",
+    const Result r = Lab({"evaluate", "--controller", "position", "--episodes", "3", "--seconds", "1.5",
                           "--seed", "3", "--protocol", protocol, "--compliance-phases", "1", "--json"});
     QVERIFY2(r.code == 0, qPrintable(Describe(r)));
     const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
@@ -194,7 +214,7 @@ class CliTest : public QObject {
     QCOMPARE(p["episodes_above_safety_threshold"].toInt(),
              static_cast<int>(std::count_if(peaks.begin(), peaks.end(), [](double x) { return x > 180; })));
     // without --protocol there is no protocol section
-    const Result plain = Cli({"evaluate", "--controller", "position", "--episodes", "1", "--seconds", "0.5",
+    const Result plain = Lab({"evaluate", "--controller", "position", "--episodes", "1", "--seconds", "0.5",
                               "--compliance-phases", "1", "--json"});
     QVERIFY2(plain.code == 0, qPrintable(Describe(plain)));
     QVERIFY(!QJsonDocument::fromJson(plain.out.toUtf8()).object().contains("protocol"));
@@ -202,7 +222,7 @@ class CliTest : public QObject {
 
   // evaluate's JSON contract (issue 3 §5), and the compliance check at the instant asked for
   void evaluatePrintsTheJsonContract() {
-    const Result r = Cli({"evaluate", "--controller", "position", "--episodes", "2", "--seconds", "2",
+    const Result r = Lab({"evaluate", "--controller", "position", "--episodes", "2", "--seconds", "2",
                           "--seed", "3", "--compliance-at", "0.4", "--json"});
     QVERIFY2(r.code == 0, qPrintable(Describe(r)));
     const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();

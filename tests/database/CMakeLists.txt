@@ -21,3 +21,5 @@ exo_add_test(dataset_sink_test SOURCES dataset_sink_test.cpp LIBS exo::process_d
   TIMEOUT 60)
 exo_add_test(support_measure_migration_test SOURCES support_measure_migration_test.cpp
   LIBS exo::database LABELS database TIMEOUT 60)
+exo_add_test(session_import_test SOURCES session_import_test.cpp LIBS exo::database LABELS database
+  TIMEOUT 60)

@@ -82,7 +82,8 @@ std::unique_ptr<QGuiApplication> MakeGuiApplication() {
 }
 
 // writes each (path, content writer) under "<path>.part", then renames them all; none on error
-void WriteAll(const std::vector<std::pair<std::string, std::function<void(const std::string&)>>>& files) {
+using FileWriters = std::vector<std::pair<std::string, std::function<void(const std::string&)>>>;
+void WriteAll(const FileWriters& files) {
   std::vector<std::filesystem::path> parts;
   try {
     for (const auto& [path, write] : files) {
@@ -120,7 +121,7 @@ int Progress(const std::vector<std::string>& argv) {
   if (progress.points.empty() && (pdf || csv)) {
     throw UsageError("patient " + patient.code + " has no session with stored metrics yet");
   }
-  std::vector<std::pair<std::string, std::function<void(const std::string&)>>> files;
+  FileWriters files;
   if (csv) {
     files.emplace_back(*csv, [&](const std::string& part) {
       WriteText(part, report::progressCsv(progress));

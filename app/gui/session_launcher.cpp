@@ -34,7 +34,9 @@ std::string GuiSessionLauncher::hardwareUnavailableReason() const {
 
 std::unique_ptr<ui::LiveSession> GuiSessionLauncher::start(const ui::SessionRequest& request) {
   const bool hardware = request.plan.params.mode == SessionMode::kHardware;
-  if (hardware && !hardwareUnavailableReason().empty()) throw std::runtime_error(hardwareUnavailableReason());
+  if (hardware && !hardwareUnavailableReason().empty()) {
+    throw std::runtime_error(hardwareUnavailableReason());
+  }
   app::SessionStart start;
   start.plan = request.plan;
   start.who = request.who;

@@ -166,7 +166,8 @@ struct ServiceSession::Parts {
     for (const SessionEvent& e : setup) recorder->PushEvent(e);
     std::vector<SampleSink*> sinks{recorder.get()};
     if (start.frames_dir) {
-      frames = std::make_unique<FrameWriter>(sim->Simulation(), *start.frames_dir, start.frame_every);
+      frames = std::make_unique<FrameWriter>(sim->Simulation(), *start.frames_dir,
+                                             start.frame_every);
       sinks.push_back(frames.get());
     }
     runner = std::make_unique<SessionRunner>(config, *tap, *controllers.wearer,
@@ -244,7 +245,8 @@ std::unique_ptr<ServiceSession> ServiceSession::Start(const std::string& db_file
   if (start.frames_dir) {
     throw std::invalid_argument("frames are rendered on the calling thread: use RunStoredSession");
   }
-  std::unique_ptr<ServiceSession> s(new ServiceSession(Prepare(db_file, std::move(gait), start, view_model)));
+  std::unique_ptr<ServiceSession> s(
+      new ServiceSession(Prepare(db_file, std::move(gait), start, view_model)));
   s->parts_->runner->Start();
   return s;
 }
@@ -308,7 +310,8 @@ StoredSessionResult ServiceSession::Finish() {
       std::ostringstream line;
       line << std::fixed << std::setprecision(1) << "can: " << p.can->Describe() << ", control "
            << snap.ticks / r.wall_seconds << " Hz (" << snap.ticks << " ticks, " << snap.overruns
-           << " overruns), SYNC " << syncs / r.wall_seconds << " Hz (period " << std::setprecision(0)
+           << " overruns), SYNC " << syncs / r.wall_seconds << " Hz (period "
+           << std::setprecision(0)
            << 1000 * std::chrono::duration<double>(p.can->Config().bus.sync_period).count()
            << " ms); frames rx " << bus.rx_frames << ", tx " << bus.tx_frames << ", tx failed "
            << bus.tx_failed << ", unexpected " << audit.Anomalies() << "; drives "

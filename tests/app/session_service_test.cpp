@@ -3,7 +3,8 @@
 // what the New session screen calls), on one real SQLite file with real MuJoCo. Position
 // control under Experiment 1 falls within its three seconds (the wearer model cannot balance
 // under it), so both must store 'fell' — never 'completed' — with the same samples, events and
-// metrics. Also: the session service's rule from outcome to status, and its parameter mapping.
+// metrics, and show it as 'fell' in the lists and the trial report. Also: the session service's
+// rule from outcome to status, and its parameter mapping.
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -19,6 +20,9 @@
 #include "database/sample_repository.h"
 #include "database/session_repository.h"
 #include "tests/app/cli_process.h"
+#include "ui/common/session_summary.h"
+#include "ui/report/report_csv.h"
+#include "ui/report/trial_loader.h"
 
 namespace {
 
@@ -177,6 +181,18 @@ class SessionServiceTest : public QObject {
       QCOMPARE(mb[i].name, ma[i].name);
       QVERIFY2(Same(mb[i].value, ma[i].value), ma[i].name.c_str());
     }
+
+    // shown the same way in the history and review screens' summary and in the trial report
+    const exo::ui::SessionSummary summary = exo::ui::loadSessionSummary(db, b.id);
+    QCOMPARE(summary.end, exo::ui::SessionEnd::kFallen);
+    QCOMPARE(exo::ui::sessionEndText(summary.end), QString("fell"));
+    std::vector<exo::report::TrialInput> trials = exo::report::loadTrials(db, {a.id, b.id});
+    QCOMPARE(trials[0].status, std::string("fell"));
+    QVERIFY(trials[1].fell);
+    const std::string csv = exo::report::comparisonCsv(
+        exo::report::compareTrials(std::move(trials), exo::MetricsOptions{}), {});
+    QVERIFY2(csv.find(std::to_string(a.id) + " (position, fell)") != std::string::npos,
+             csv.substr(0, 400).c_str());
 
     // listed as it was stored, by both
     const auto list = Cli({"session", "list", "--db", db_, "--patient", "P-SVC", "--json"});

@@ -46,7 +46,8 @@ std::string OldSession(int id, const char* status, bool fall) {
       "65, 10, 180, 1);"
       "INSERT INTO samples (session_id, tick, time_s, support_points, force_leg, flags) VALUES (" +
       s + ", 0, 0, 4, -1, 0);"
-      "INSERT INTO metrics (session_id, name, value, unit) VALUES (" + s + ", 'distance', 1.5, 'm');"
+      "INSERT INTO metrics (session_id, name, value, unit) VALUES (" + s +
+      ", 'distance', 1.5, 'm');"
       "INSERT INTO events (session_id, time_s, type, code, message) VALUES (" + s +
       ", 0, 'info', 0, 'run settings');";
   if (fall) {
@@ -99,7 +100,8 @@ class SessionStatusMigrationTest : public QObject {
     const auto audit = AuditLog(db).List("sessions");
     QCOMPARE(audit.size(), std::size_t{2});
     QCOMPARE(audit[0].row_id, int64_t{1});
-    QCOMPARE(audit[0].change, std::string("status completed -> fell: the session ended with a fall"));
+    QCOMPARE(audit[0].change,
+             std::string("status completed -> fell: the session ended with a fall"));
     QCOMPARE(audit[1].row_id, int64_t{2});
     QCOMPARE(audit[1].change, std::string("status aborted -> fell: the session ended with a fall"));
     // a deleted session still takes its rows with it (the foreign keys point at the new table)
@@ -131,8 +133,8 @@ class SessionStatusMigrationTest : public QObject {
     SessionPlan plan;
     plan.params = s.params;
     const int64_t planned = SessionRepository(db).CreatePlanned(plan, "tester");
-    QVERIFY_THROWS_EXCEPTION(DatabaseError,
-                             SessionRepository(db).Finish(planned, SessionStatus::kFell, "tester", ""));
+    QVERIFY_THROWS_EXCEPTION(
+        DatabaseError, SessionRepository(db).Finish(planned, SessionStatus::kFell, "tester", ""));
   }
 };
 

@@ -179,7 +179,9 @@ void writeProgressPdf(const PatientProgress& progress, const QString& path) {
   writer.setTitle(Tr("Progress of %1").arg(Q(progress.patient_code)));
   writer.setCreator(QStringLiteral("ExoBalance"));
   QPainter p;
-  if (!p.begin(&writer)) throw std::runtime_error("cannot write the PDF '" + path.toStdString() + "'");
+  if (!p.begin(&writer)) {
+    throw std::runtime_error("cannot write the PDF '" + path.toStdString() + "'");
+  }
   p.setRenderHint(QPainter::Antialiasing);
   QFont font(QStringLiteral("DejaVu Sans"));
   font.setPointSizeF(7.5);

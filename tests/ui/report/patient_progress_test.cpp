@@ -29,8 +29,8 @@ Patient MakePatient(const std::string& code) {
 }
 
 // a session of `patient` that ran and ended with `status`, with the given metrics
-int64_t Ran(const Database& db, int64_t patient, const std::string& controller, SessionStatus status,
-            const std::vector<MetricValue>& metrics) {
+int64_t Ran(const Database& db, int64_t patient, const std::string& controller,
+            SessionStatus status, const std::vector<MetricValue>& metrics) {
   SessionRepository sessions(db);
   SessionPlan plan;
   plan.patient_id = patient;

@@ -8,17 +8,14 @@
 #   OUT_DIR/process.db            the training data (created; an existing file is refused)
 #   OUT_DIR/policies/stage{3,4}/final.policy   the policies used (copies)
 #   --train: recognizer train --out OUT_DIR/recognizer, then evaluate there
-# Env: CLI (default build/bin/exobalance-cli, or exobalance-lab where it exists),
+# Env: CLI (default build/bin/exobalance-lab, which runs the research commands),
 #      BDMG (default models/bdmg/bdmg.policy),
 #      STAGE3 (default models/bdmg/training/stage3-seam/final.policy).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:?usage: scripts/recognizer_data.sh OUT_DIR [--train]}
 train=${2:-}
-if [ -z "${CLI:-}" ]; then
-  CLI=build/bin/exobalance-cli
-  [ -x build/bin/exobalance-lab ] && CLI=build/bin/exobalance-lab
-fi
+CLI=${CLI:-build/bin/exobalance-lab}
 bdmg=${BDMG:-models/bdmg/bdmg.policy}
 stage3=${STAGE3:-models/bdmg/training/stage3-seam/final.policy}
 db=$out/process.db

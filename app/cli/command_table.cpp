@@ -219,7 +219,8 @@ std::string Synopsis(const CommandSpec& spec) {
   std::string out = head, line = "  " + head;
   for (const std::string& w : words) {
     if (line.size() + 1 + w.size() > kUsageWidth && line.size() > indent.size()) {
-      out += "\n" + indent.substr(2);
+      out += '\n';
+      out.append(indent, 2);  // (not "\n" + substr: GCC 12 warns falsely, -Wrestrict)
       line = indent;
     } else {
       out += " ";

@@ -92,16 +92,10 @@ print()
 if not fell:
     print("No controller that ran fell in this run.")
 for c, t in fell:
-    if c == "position":
-        print(f"position control fell after {t:.1f} s: the simulated wearer (the BDMG model of the"
-              " wearer's own joints) cannot balance while the exoskeleton's hips and knees only track"
-              " the reference. The fair-comparison wearer (issue 25) is being trained; until it"
-              " ships, position control falls under this demo.")
-    else:
-        print(f"{c} fell after {t:.1f} s under the perturbations of Test 2 (see its session events:"
-              " exobalance-cli session show).")
-print("Both controllers drive the same simulated wearer (the BDMG model of the wearer's own"
-      " joints); the fair-comparison wearer of issue 25 is not shipped yet.")
+    print(f"{c} fell after {t:.1f} s under the perturbations of Test 2 (see its session events:"
+          " exobalance-cli session show).")
+print("Both controllers drive the same simulated wearer: the BDMG model of the wearer's own"
+      " joints, with the wearer's own hip and knee torque (strength 100 %) on the shared ones.")
 EOF
 frames=$( (ls "$out/frames-optimal" 2>/dev/null || true) | wc -l)
 echo

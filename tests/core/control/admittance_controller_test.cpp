@@ -56,6 +56,9 @@ ForceRun RunComplianceCheck(Controller& controller, std::shared_ptr<const Refere
                             double bws) {
   SimConfig sc;
   sc.body_weight_support = bws;
+  // a passive wearer (strength 0): the controller alone answers the strap; the wearer's own
+  // torque toward its reference pose would hold the hip against the strap whatever it does
+  sc.wearer.strength = 0;
   auto sim = std::make_unique<ExoSimulation>(sc, gait);
   sim->SetProtocol(Protocol::Load(std::string(EXO_RESOURCE_DIR) + "/protocols/compliance_check.json"), 1);
   SimBackend backend(std::move(sim), 0.0);

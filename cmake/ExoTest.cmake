@@ -17,7 +17,8 @@ function(exo_add_test name)
     set(T_TIMEOUT 120)
   endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}"
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;EXO_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp")
+    # XDG_DATA_HOME: the default clinic database of a test is the build's, never the user's
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;EXO_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp;XDG_DATA_HOME=${CMAKE_BINARY_DIR}/test-tmp/xdg-data")
 endfunction()
 
 # exo_add_library(<name> <sources...>): a core/database/ui target named exo_<name>, alias

@@ -1,4 +1,4 @@
-// exobalance-cli evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S]
+// exobalance-lab evaluate --controller NAME [--model FILE] [--episodes N] [--seconds S]
 //   [--seed N] [--friction F] [--wearer W] [--protocol FILE] [--compliance-at S]
 //   [--compliance-phases N] [--assist A] [--bws SHARE] [--yield-on-overload] [--json]
 // --yield-on-overload: the optimal controller commands the loaded joint to the wearer's aim on a
@@ -161,6 +161,7 @@ int Evaluate(const std::vector<std::string>& argv) {
       p.cycles += r.touchdowns;
       p.seconds += r.seconds_simulated;
       for (int k = 0; k < 5; ++k) p.support[k] += m.support_pct[k] * n;
+      for (int k = 0; k < 5; ++k) p.cart_table_support[k] += m.cart_table_support_pct[k] * n;
       for (int k = 0; k < 4; ++k) p.tracking[k] += m.tracking_error_rad[k] * n;
       if (r.fell) {
         p.falls_with_b0 += BZeroBeforeFall(r.samples) ? 1 : 0;
@@ -174,7 +175,6 @@ int Evaluate(const std::vector<std::string>& argv) {
         for (const Sample& s : r.samples) p.b0_samples_upright += s.balanced() ? 0 : 1;
         p.samples_upright += n;
       }
-      for (int k = 0; k < 5; ++k) p.cart_table_support[k] += m.cart_table_support_pct[k] * n;
       per_episode.push_back({{"start_phase", o.session.start_phase}, {"fell", r.fell},
                              {"outcome", SessionOutcomeName(r.outcome)},
                              {"seconds", r.seconds_simulated}, {"distance_m", m.distance_m},

@@ -48,7 +48,7 @@ std::optional<std::string> UninformativeNote(const std::string& metadata, const 
 namespace {
 
 // the optimal gait controller's networks: models/recognizer/{balance,compliance}.model and
-// models/corrector/corrector.model (exobalance-cli recognizer train / corrector train)
+// models/corrector/corrector.model (exobalance-lab recognizer train / corrector train)
 std::unique_ptr<Controller> MakeOptimalController(std::shared_ptr<BdmgPolicy> policy, bool yield_on_overload) {
   const std::string dir = exo::ModelsDir();
   const auto load = [](const std::string& path, SupervisedModel::Kind kind, const char* how) {
@@ -58,11 +58,11 @@ std::unique_ptr<Controller> MakeOptimalController(std::shared_ptr<BdmgPolicy> po
     return LoadRecognizerModel(path, kind);
   };
   auto balance = load(dir + "/recognizer/balance.model", SupervisedModel::Kind::kBalance,
-                      "exobalance-cli recognizer train");
+                      "exobalance-lab recognizer train");
   auto compliance = load(dir + "/recognizer/compliance.model", SupervisedModel::Kind::kCompliance,
-                         "exobalance-cli recognizer train");
+                         "exobalance-lab recognizer train");
   auto corrector = load(dir + "/corrector/corrector.model", SupervisedModel::Kind::kCorrector,
-                        "exobalance-cli corrector train");
+                        "exobalance-lab corrector train");
   auto gait = std::make_shared<const ReferenceGait>(ReferenceGait::LoadDeepMimic(DefaultGaitPath()));
   OptimalGaitOptions options;
   options.yield_on_overload = yield_on_overload;
@@ -93,7 +93,7 @@ ControllerSet MakeControllers(const std::string& name, const std::optional<std::
   if (needs_policy) {
     if (!std::filesystem::exists(path)) {
       throw std::runtime_error("controller '" + name + "' needs a BDMG model; '" + path +
-                               "' does not exist (train one with 'exobalance-cli train', pass --model, or run position or "
+                               "' does not exist (train one with 'exobalance-lab train', pass --model, or run position or "
                                "admittance control with --wearer reference)");
     }
     set.policy = std::make_shared<BdmgPolicy>(path);

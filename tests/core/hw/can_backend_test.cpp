@@ -572,8 +572,11 @@ class CanBackendTest : public QObject {
     exo::SessionRunner runner(sc, *rig.backend, wearer, controller, Gait(), {&sink}, nullptr);
     const exo::SessionOutcome outcome = runner.Run();
     for (const exo::SessionEvent& e : Drain(*rig.backend)) sink.PushEvent(e);
-    QCOMPARE(int(injector.Pending()), 0);
     QCOMPARE(outcome, exo::SessionOutcome::kCompleted);
+    // the rogue bus sends 20 frames a cycle: on a loaded machine the 2 s session may end before
+    // the last burst, so wait for every frame to be sent and counted (30 s: a hang limit only)
+    QTRY_COMPARE_WITH_TIMEOUT(int(injector.Pending()), 0, 30000);
+    QTRY_COMPARE_WITH_TIMEOUT(rig.backend->AuditStats().Anomalies(), expected, 30000);
     const FrameAuditStats a = rig.backend->AuditStats();
     qInfo("audit: %llu frames, %llu unknown id, %llu wrong length, %llu remote, %llu bad content",
           (unsigned long long)a.frames, (unsigned long long)a.unknown_id,

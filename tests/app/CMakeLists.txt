@@ -33,3 +33,6 @@ target_compile_definitions(command_table_test PRIVATE EXO_SOURCE_DIR="${PROJECT_
 exo_add_test(clinic_cli_test SOURCES clinic_cli_test.cpp LIBS exo::database LABELS app TIMEOUT 300)
 target_compile_definitions(clinic_cli_test PRIVATE EXO_CLI="$<TARGET_FILE:exobalance-cli>")
 add_dependencies(clinic_cli_test exobalance-cli)
+# a real-time session over the virtual bus with a separate drive simulator: run it alone, as
+# can_backend_test (tests/core/hw)
+set_tests_properties(can_session_test PROPERTIES RUN_SERIAL TRUE)

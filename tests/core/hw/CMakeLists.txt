@@ -10,3 +10,6 @@ exo_add_test(canopen_virtualcan_test SOURCES canopen_virtualcan_test.cpp LIBS ex
 # the CAN session backend against the simulators over virtualcan (real frames, own free port)
 exo_add_test(can_backend_test SOURCES can_backend_test.cpp LIBS exo::hw exo::session
   LABELS "hw;virtualcan" TIMEOUT 180)
+# real-time sessions over the virtual bus: a fault must be detected within milliseconds, and
+# beside other tests on two cores the 50 Hz loop itself misses its deadlines; run it alone
+set_tests_properties(can_backend_test PROPERTIES RUN_SERIAL TRUE)

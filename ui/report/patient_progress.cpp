@@ -7,7 +7,6 @@
 #include <QPageSize>
 #include <QPdfWriter>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -18,6 +17,7 @@
 #include "database/patient_repository.h"
 #include "database/protocol_repository.h"
 #include "database/session_repository.h"
+#include "ui/report/csv_text.h"
 #include "ui/report/report_pdf.h"
 
 namespace exo::report {
@@ -26,20 +26,6 @@ namespace {
 QString Tr(const char* text) { return QCoreApplication::translate("PatientProgress", text); }
 
 QString Q(const std::string& s) { return QString::fromStdString(s); }
-
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
-  return std::string(buf, r.ptr);
-}
-
-std::string Field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return q + "\"";
-}
 
 double Days(const std::string& iso, const std::string& first) {
   const QDateTime t = QDateTime::fromString(Q(iso), Qt::ISODateWithMs);
@@ -159,9 +145,9 @@ std::string progressCsv(const PatientProgress& progress) {
   for (const ProgressMeasure& m : measures) out << "," << m.metric;
   out << "\n";
   for (const ProgressPoint& p : progress.points) {
-    out << p.session_id << "," << Field(p.date) << "," << Num(p.days) << "," << Field(p.controller)
-        << "," << p.status << "," << Field(p.protocol);
-    for (double v : p.values) out << "," << Num(v);
+    out << p.session_id << "," << CsvField(p.date) << "," << CsvNumber(p.days) << "," << CsvField(p.controller)
+        << "," << p.status << "," << CsvField(p.protocol);
+    for (double v : p.values) out << "," << CsvNumber(v);
     out << "\n";
   }
   return out.str();

@@ -1,26 +1,10 @@
 #include "ui/report/report_csv.h"
 
-#include <charconv>
 #include <sstream>
 
+#include "ui/report/csv_text.h"
+
 namespace exo::report {
-namespace {
-
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
-  return std::string(buf, r.ptr);
-}
-
-std::string Field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return q + "\"";
-}
-
-}  // namespace
 
 std::string dtwWindowText(const TrialComparison& c) {
   std::ostringstream s;
@@ -60,16 +44,16 @@ std::string comparisonCsv(const TrialComparison& c, const ReportInfo& info) {
          "contacts scaled by k/100 about its centroid (a balance channel, not Table 11)\n";
   out << "section,metric,unit";
   for (const ControllerSummary& s : c.controllers) {
-    out << "," << Field(s.controller + " mean") << "," << Field(s.controller + " sd") << ","
-        << Field(s.controller + " n");
+    out << "," << CsvField(s.controller + " mean") << "," << CsvField(s.controller + " sd") << ","
+        << CsvField(s.controller + " n");
   }
   out << "\n";
   auto row = [&](const std::string& section, const std::string& metric, const std::string& unit,
                  auto get) {
-    out << section << "," << Field(metric) << "," << Field(unit);
+    out << section << "," << CsvField(metric) << "," << CsvField(unit);
     for (const ControllerSummary& s : c.controllers) {
       const Stat st = get(s);
-      out << "," << Num(st.mean) << "," << Num(st.sd) << "," << st.n;
+      out << "," << CsvNumber(st.mean) << "," << CsvNumber(st.sd) << "," << st.n;
     }
     out << "\n";
   };
@@ -89,7 +73,7 @@ std::string comparisonCsv(const TrialComparison& c, const ReportInfo& info) {
   }
   std::string span = "dtw_span";
   if (c.options.dtw_span) {
-    span += "_" + Num(c.options.dtw_span->t0_s) + "_" + Num(c.options.dtw_span->t1_s) + "s";
+    span += "_" + CsvNumber(c.options.dtw_span->t0_s) + "_" + CsvNumber(c.options.dtw_span->t1_s) + "s";
   }
   for (std::size_t e = 0; e < kExoJointCount; ++e) {
     const std::string j(kExoJointKeys[e]);
@@ -111,7 +95,7 @@ std::string comparisonCsv(const TrialComparison& c, const ReportInfo& info) {
     row("tracking_error", j, "rad",
         [e](const ControllerSummary& s) { return s.tracking_error_rad[e]; });
   }
-  const std::string below = "time_to_below_" + Num(c.options.force.threshold_n) + "N";
+  const std::string below = "time_to_below_" + CsvNumber(c.options.force.threshold_n) + "N";
   row("force_response", "peak", "N", [](const ControllerSummary& s) { return s.response_peak_n; });
   row("force_response", below, "s", [](const ControllerSummary& s) { return s.response_settle_s; });
   row("force_response", "impulse", "N s",
